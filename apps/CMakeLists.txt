@@ -1,0 +1,7 @@
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/btftile/*.cpp)
+add_executable(btftile ${cli_sources})
+target_link_libraries(btftile PRIVATE btftile_engine CLI11::CLI11 btftile_warnings)
+if(BTFTILE_GPU)
+  target_link_libraries(btftile PRIVATE btftile_compute)
+  target_compile_definitions(btftile PRIVATE BTFTILE_HAS_GPU=1)
+endif()

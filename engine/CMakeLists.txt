@@ -1,0 +1,30 @@
+# The CPU library, no Vulkan. One static library per concept folder so a folder
+# builds and tests on its own; btftile_engine links them all.
+function(btftile_module name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(sources)
+    add_library(btftile_${name} STATIC ${sources})
+    set(scope PUBLIC)
+    target_link_libraries(btftile_${name} PRIVATE btftile_warnings)
+  else()  # a folder with headers only (so far)
+    add_library(btftile_${name} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(btftile_${name} ${scope} ${PROJECT_SOURCE_DIR})
+  target_link_libraries(btftile_${name} ${scope}
+    Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads btftile_options
+    ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY BTFTILE_MODULES btftile_${name})
+endfunction()
+
+btftile_module(util)
+btftile_module(sh btftile_util)
+btftile_module(btf btftile_util btftile_sh OpenImageIO::OpenImageIO)
+btftile_module(codec btftile_util btftile_sh btftile_btf OpenImageIO::OpenImageIO)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh)
+  btftile_module(mesh btftile_util)
+endif()
+
+get_property(modules GLOBAL PROPERTY BTFTILE_MODULES)
+add_library(btftile_engine INTERFACE)
+target_link_libraries(btftile_engine INTERFACE ${modules})

@@ -1,0 +1,96 @@
+#pragma once
+// Fitting SH coefficients to hemispherical samples: constrained least squares
+// (CLS, paper appendix; Wong et al.) and plain least squares as a baseline.
+//
+// For samples f (M values at directions s_1..s_M) and Y(s, i) = y_i(s_s):
+//   c(λ) = (A + λI)⁻¹ b,  A = YᵀY,  b = Yᵀf,
+// with the smallest λ >= 0 such that ‖c‖² <= E, E = ∫_H f² estimated from the
+// samples with solid-angle weights. A = Q Λ Qᵀ is decomposed once per
+// direction set; with b' = Qᵀb, ‖c(λ)‖² = Σ b'ᵢ²/(Λᵢ+λ)² is monotone in λ, so λ
+// is found per function by Newton's method on 1/‖c(λ)‖ (concave, so the
+// iterates approach the root from below: Moré & Sorensen 1983) in O(k) a step.
+// Eigenvalues below kRankTolerance·Λmax are treated as exact zeros (their b'ᵢ
+// is zero in exact arithmetic): the fit is then the minimum-norm solution.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+namespace btf::engine {
+
+enum class FitMode { Cls, LeastSquares };
+const char* fitModeName(FitMode mode);
+FitMode parseFitMode(const std::string& text);  // "cls" | "ls"; throws btf::Error
+
+// How well the direction set determines the coefficients.
+struct FitConditioning {
+  int rank = 0;                 // eigenvalues above tolerance
+  int coefficients = 0;         // k
+  double conditionNumber = 0;   // Λmax / Λmin (inf when rank < k)
+  // True when least squares cannot be trusted here: rank < k, or the condition
+  // number exceeds kIllConditioned. CLS stays bounded in both cases.
+  bool illConditioned = false;
+  std::string describe() const;
+};
+
+// Accumulated over fitted functions (merge() is associative and exact in the
+// counts, so parallel accumulation is deterministic when merged in order).
+struct FitStats {
+  std::uint64_t functions = 0;
+  std::uint64_t constrained = 0;   // functions with λ > 0
+  double maxNormRatio = 0;         // max ‖c‖²/E over functions with E > 0
+  double maxNorm2 = 0;             // max ‖c‖²
+  double sumNorm2 = 0;             // Σ ‖c‖²
+  void merge(const FitStats& other);
+};
+
+template <typename Scalar>
+class ShFitter {
+public:
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  static constexpr double kRankTolerance = 1e-10;
+  static constexpr double kIllConditioned = 1e6;
+
+  // dirs: the M sample directions (local frame). solidAngles: steradians per
+  // sample (for E); empty means 2π/M each. Precondition: 1 <= bands <= 16.
+  ShFitter(int bands, std::span<const Eigen::Vector3d> dirs, std::span<const double> solidAngles,
+           FitMode mode);
+
+  int bands() const { return bands_; }
+  int coefficients() const { return bands_ * bands_; }
+  int samples() const { return static_cast<int>(weights_.size()); }
+  FitMode mode() const { return mode_; }
+  const FitConditioning& conditioning() const { return conditioning_; }
+
+  // Fits the n columns of `samples` (M × n, column-major, leading dimension M)
+  // into `coefficients` (k × n, column-major). Runs in parallel over column
+  // blocks; the result does not depend on the thread count.
+  void fit(const Scalar* samples, std::int64_t n, Scalar* coefficients, FitStats* stats = nullptr) const;
+
+  // The pieces a GPU kernel needs to reproduce fit():
+  const Matrix& projection() const { return projection_; }     // k × M, QᵀYᵀ (null rows zeroed)
+  const Vector& eigenvalues() const { return eigenvalues_; }   // Λ, k (below tolerance: 0)
+  const Matrix& eigenvectors() const { return eigenvectors_; } // Q, k × k
+  const Vector& weights() const { return weights_; }           // M solid angles
+  // Per-function λ given the rotated right-hand side b' (k) and the energy E.
+  // Exposed for tests and as the reference of the GPU λ search.
+  double solveLambda(const double* rotatedRhs, double energy) const;
+
+private:
+  void fitBlock(const Scalar* samples, std::int64_t n, Scalar* coefficients, FitStats& stats) const;
+
+  int bands_;
+  FitMode mode_;
+  Matrix projection_;
+  Vector eigenvalues_;
+  Matrix eigenvectors_;
+  Vector weights_;
+  FitConditioning conditioning_;
+};
+
+extern template class ShFitter<float>;
+extern template class ShFitter<double>;
+
+}  // namespace btf::engine

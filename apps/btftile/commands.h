@@ -15,6 +15,10 @@ struct GlobalOptions {
 // A subcommand's action runs after parsing; it throws btf::Error on failure.
 using Action = std::function<void()>;
 
-void addDevicesCommand(CLI::App& app, const GlobalOptions& global, Action& action);
+void addDevicesCommand(CLI::App& app, const GlobalOptions& global, Action& action);  // cmd_devices.cpp
+void addGenCommand(CLI::App& app, const GlobalOptions& global, Action& action);      // cmd_gen.cpp
+void addCompressCommand(CLI::App& app, const GlobalOptions& global, Action& action); // cmd_compress.cpp
+void addInfoCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_info.cpp
+void addDecodeCommand(CLI::App& app, const GlobalOptions& global, Action& action);   // cmd_decode.cpp
 
 }  // namespace btf::app

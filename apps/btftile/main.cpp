@@ -19,7 +19,11 @@ int main(int argc, char** argv) {
   btf::app::GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "Print no progress or summaries (errors still go to stderr)");
   btf::app::Action action;
+  btf::app::addCompressCommand(app, global, action);
+  btf::app::addDecodeCommand(app, global, action);
+  btf::app::addInfoCommand(app, global, action);
   btf::app::addDevicesCommand(app, global, action);
+  btf::app::addGenCommand(app, global, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,8 +7,9 @@
 // with the smallest λ >= 0 such that ‖c‖² <= E, E = ∫_H f² estimated from the
 // samples with solid-angle weights. A = Q Λ Qᵀ is decomposed once per
 // direction set; with b' = Qᵀb, ‖c(λ)‖² = Σ b'ᵢ²/(Λᵢ+λ)² is monotone in λ, so λ
-// is found per function by Newton's method on 1/‖c(λ)‖ (concave, so the
-// iterates approach the root from below: Moré & Sorensen 1983) in O(k) a step.
+// is found per function by Newton's method on 1/‖c(λ)‖ (nearly linear and
+// convex: after the first step the iterates approach the root from the
+// feasible side; Moré & Sorensen 1983) in O(k) a step.
 // Eigenvalues below kRankTolerance·Λmax are treated as exact zeros (their b'ᵢ
 // is zero in exact arithmetic): the fit is then the minimum-norm solution.
 #include <Eigen/Core>
@@ -64,10 +65,10 @@ public:
   FitMode mode() const { return mode_; }
   const FitConditioning& conditioning() const { return conditioning_; }
 
-  // Fits the n columns of `samples` (M × n, column-major, leading dimension M)
-  // into `coefficients` (k × n, column-major). Runs in parallel over column
+  // Fits the n columns of `input` (M × n samples, column-major, leading
+  // dimension M) into `output` (k × n coefficients, column-major). Runs in parallel over column
   // blocks; the result does not depend on the thread count.
-  void fit(const Scalar* samples, std::int64_t n, Scalar* coefficients, FitStats* stats = nullptr) const;
+  void fit(const Scalar* input, std::int64_t n, Scalar* output, FitStats* stats = nullptr) const;
 
   // The pieces a GPU kernel needs to reproduce fit():
   const Matrix& projection() const { return projection_; }     // k × M, QᵀYᵀ (null rows zeroed)
@@ -79,10 +80,11 @@ public:
   double solveLambda(const double* rotatedRhs, double energy) const;
 
 private:
-  void fitBlock(const Scalar* samples, std::int64_t n, Scalar* coefficients, FitStats& stats) const;
+  void fitBlock(const Scalar* input, std::int64_t n, Scalar* output, FitStats& stats) const;
 
   int bands_;
   FitMode mode_;
+  Eigen::VectorXd lambda_;  // Λ in double for the λ search
   Matrix projection_;
   Vector eigenvalues_;
   Matrix eigenvectors_;

@@ -1,0 +1,74 @@
+// btftile info: what a file holds, as text or JSON.
+#include "apps/btftile/commands.h"
+#include "engine/btf/btf_source.h"
+#include "engine/codec/shbtf.h"
+#include "engine/util/error.h"
+#include "engine/util/resources.h"
+
+#include <fmt/format.h>
+
+#include <memory>
+
+namespace btf::app {
+namespace {
+
+nlohmann::json shbtfInfo(const std::filesystem::path& path) {
+  const engine::ShBtf shbtf = engine::loadShBtf(path);
+  const auto& s = shbtf.shape();
+  return {{"type", "shbtf"},
+          {"file", path.string()},
+          {"bytes", std::filesystem::file_size(path)},
+          {"width", s.width},
+          {"height", s.height},
+          {"light_bands", s.lightBands},
+          {"view_bands", s.viewBands},
+          {"coefficients_per_channel", s.lightCoefficients() * s.viewCoefficients()},
+          {"layers", s.layers()},
+          {"bits", s.bits},
+          {"metadata", shbtf.metadata()}};
+}
+
+void printText(const nlohmann::json& info) {
+  // Flat "key: value" lines; nested objects indented.
+  auto print = [](auto&& self, const nlohmann::json& j, int indent) -> void {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it->is_object()) {
+        fmt::print("{:{}}{}:\n", "", indent, it.key());
+        self(self, *it, indent + 2);
+      } else if (it->is_array() && it->size() > 8) {
+        fmt::print("{:{}}{}: [{} entries]\n", "", indent, it.key(), it->size());
+      } else {
+        fmt::print("{:{}}{}: {}\n", "", indent, it.key(), it->is_string() ? it->get<std::string>() : it->dump());
+      }
+    }
+  };
+  print(print, info, 0);
+}
+
+}  // namespace
+
+void addInfoCommand(CLI::App& app, const GlobalOptions&, Action& action) {
+  auto file = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("info", "Describe a file: .shbtf, .btfraw, Bonn .btf or a UBO2003 image folder");
+  cmd->add_option("file", *file, "File or folder to describe")->required();
+  cmd->add_flag("--json", *json, "Print JSON instead of text");
+  cmd->callback([file, json, &action] {
+    action = [file, json] {
+      const std::filesystem::path path(*file);
+      if (!std::filesystem::exists(path)) fail("{}: no such file or folder", path.string());
+      nlohmann::json info;
+      if (engine::isShBtfFile(path)) {
+        info = shbtfInfo(path);
+      } else {
+        info = engine::openBtf(path, 256ull << 20)->info();
+      }
+      if (*json)
+        fmt::print("{}\n", info.dump(2));
+      else
+        printText(info);
+    };
+  });
+}
+
+}  // namespace btf::app

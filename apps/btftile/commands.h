@@ -20,5 +20,6 @@ void addGenCommand(CLI::App& app, const GlobalOptions& global, Action& action); 
 void addCompressCommand(CLI::App& app, const GlobalOptions& global, Action& action); // cmd_compress.cpp
 void addInfoCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_info.cpp
 void addDecodeCommand(CLI::App& app, const GlobalOptions& global, Action& action);   // cmd_decode.cpp
+void addBenchCommand(CLI::App& app, const GlobalOptions& global, Action& action);    // cmd_bench.cpp
 
 }  // namespace btf::app

@@ -16,12 +16,14 @@ int main(int argc, char** argv) {
       "  btftile decode wrinkles.shbtf --light 30,0 --view 0,0 -o look.png\n",
       "btftile"};
   app.require_subcommand(1);
+  app.fallthrough();  // --quiet may come after the subcommand too
   btf::app::GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "Print no progress or summaries (errors still go to stderr)");
   btf::app::Action action;
   btf::app::addCompressCommand(app, global, action);
   btf::app::addDecodeCommand(app, global, action);
   btf::app::addInfoCommand(app, global, action);
+  btf::app::addBenchCommand(app, global, action);
   btf::app::addDevicesCommand(app, global, action);
   btf::app::addGenCommand(app, global, action);
   try {

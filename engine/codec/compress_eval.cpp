@@ -50,7 +50,7 @@ std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> heldOutPairs(int count,
 
 CompressEvaluation evaluateCompression(const BtfSource& source, const CoefficientStore& store,
                                        const LayerQuantization& quantization, const ShBtfShape& shape,
-                                       const CompressOptions& options, const DoubleProjection& projection) {
+                                       const CompressOptions& options) {
   const int width = shape.width, height = shape.height, layers = shape.layers();
   const int kl = shape.lightCoefficients(), kv = shape.viewCoefficients();
   const int numLights = static_cast<int>(source.lights().size());
@@ -79,9 +79,6 @@ CompressEvaluation evaluateCompression(const BtfSource& source, const Coefficien
   std::vector<std::uint8_t> quantized(coefficients.size());
   std::vector<float> dequantized(coefficients.size());
   std::vector<TexelErrors> errors;
-  std::vector<float> samples, fitted, scratch;
-  CpuFitBackend cpu;
-  const int perTexel = source.channels() * numViews;
   for (int y = 0; y < height; y += stride) {
     source.readRows(y, y + 1, row.data());
     store.readRows(y, 1, coefficients);
@@ -93,6 +90,11 @@ CompressEvaluation evaluateCompression(const BtfSource& source, const Coefficien
     for (int i = 0; i < texelsInRow; ++i) {
       const int x = i * stride;
       TexelErrors& e = rowErrors[static_cast<std::size_t>(i)];
+      std::vector<Eigen::Vector3f> exact(static_cast<std::size_t>(numPairs));
+      for (int p = 0; p < numPairs; ++p) {
+        const auto& [light, view] = pairs[static_cast<std::size_t>(p)];
+        exact[static_cast<std::size_t>(p)] = synthetic->evaluate(x, y, light, view);
+      }
       for (int c = 0; c < source.channels(); ++c) {
         const std::size_t offset = (static_cast<std::size_t>(x) * layers) + static_cast<std::size_t>(c) * kl * kv;
         const Eigen::Map<const RowMatrixF> cf(coefficients.data() + offset, kl, kv);
@@ -111,26 +113,15 @@ CompressEvaluation evaluateCompression(const BtfSource& source, const Coefficien
           const Eigen::RowVectorXf vf = yPairLights.cwiseProduct(tf).colwise().sum();
           const Eigen::RowVectorXf vq = yPairLights.cwiseProduct(tq).colwise().sum();
           for (int p = 0; p < numPairs; ++p) {
-            const auto& [light, view] = pairs[static_cast<std::size_t>(p)];
-            const double exact = synthetic->evaluate(x, y, light, view)[c];
-            e.heldOut += (vf[p] - exact) * (vf[p] - exact);
-            e.heldOutQuantized += (vq[p] - exact) * (vq[p] - exact);
+            const double truth = exact[static_cast<std::size_t>(p)][c];
+            e.heldOut += (vf[p] - truth) * (vf[p] - truth);
+            e.heldOutQuantized += (vq[p] - truth) * (vq[p] - truth);
           }
         }
       }
     }
     errors.insert(errors.end(), rowErrors.begin(), rowErrors.end());
 
-    // Fit statistics (norm bounds) on the same texels, with the CPU fitter.
-    samples.clear();
-    for (int i = 0; i < texelsInRow; ++i) {
-      const float* t = row.data() + static_cast<std::size_t>(i * stride) * perTexel * numLights;
-      samples.insert(samples.end(), t, t + static_cast<std::size_t>(perTexel) * numLights);
-    }
-    const std::int64_t texelChannels = static_cast<std::int64_t>(texelsInRow) * source.channels();
-    fitted.resize(static_cast<std::size_t>(texelChannels) * kl * kv);
-    projection.project(samples.data(), texelChannels, fitted.data(), cpu, scratch, nullptr, &result.lightStats,
-                       &result.viewStats);
   }
 
   TexelErrors sum;

@@ -7,7 +7,6 @@
 #include "engine/btf/btf_source.h"
 #include "engine/codec/coefficient_store.h"
 #include "engine/codec/compressor.h"
-#include "engine/codec/double_projection.h"
 #include "engine/codec/quantize.h"
 #include "engine/codec/shbtf.h"
 
@@ -20,12 +19,11 @@ struct CompressEvaluation {
   ErrorReport heldOut;
   int texels = 0;
   double peakValue = 0;
-  FitStats lightStats, viewStats;  // of the CPU fit on the evaluation texels
 };
 
 CompressEvaluation evaluateCompression(const BtfSource& source, const CoefficientStore& store,
                                        const LayerQuantization& quantization, const ShBtfShape& shape,
-                                       const CompressOptions& options, const DoubleProjection& projection);
+                                       const CompressOptions& options);
 
 // `count` (light, view) pairs drawn uniformly in solid angle on the cap
 // θ <= maxThetaDeg, from `seed` (same seed, same pairs on every platform).

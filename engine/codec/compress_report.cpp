@@ -12,12 +12,16 @@ nlohmann::json errorJson(const ErrorReport& e) {
           {"psnr_quantized_db", e.psnrQuantized}, {"samples", e.samples}};
 }
 
-nlohmann::json statsJson(const FitStats& s) {
-  return {{"functions", s.functions},
-          {"constrained", s.constrained},
-          {"max_norm2_over_energy", s.maxNormRatio},
-          {"max_norm2", s.maxNorm2},
-          {"mean_norm2", s.functions ? s.sumNorm2 / static_cast<double>(s.functions) : 0.0}};
+// The mean is a floating-point sum whose rounding depends on how the columns
+// were split into blocks (the memory budget), so it is left out of the
+// deterministic form that goes into the .shbtf header.
+nlohmann::json statsJson(const FitStats& s, bool withMean) {
+  nlohmann::json j = {{"functions", s.functions},
+                      {"constrained", s.constrained},
+                      {"max_norm2_over_energy", s.maxNormRatio},
+                      {"max_norm2", s.maxNorm2}};
+  if (withMean) j["mean_norm2"] = s.functions ? s.sumNorm2 / static_cast<double>(s.functions) : 0.0;
+  return j;
 }
 
 std::string statsLine(const char* what, const FitStats& s, const FitConditioning& c) {
@@ -42,8 +46,8 @@ nlohmann::json CompressReport::toJson(bool withTimings) const {
       {"fit", fit},
       {"light_conditioning", lightConditioning.describe()},
       {"view_conditioning", viewConditioning.describe()},
-      {"light_fit", statsJson(lightStats)},
-      {"view_fit", statsJson(viewStats)},
+      {"light_fit", statsJson(lightStats, withTimings)},
+      {"view_fit", statsJson(viewStats, withTimings)},
       {"eval_texels", evalTexels},
       {"peak_value", peakValue},
       {"max_layer_range", maxLayerRange},

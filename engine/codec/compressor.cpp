@@ -89,7 +89,8 @@ CompressReport compressBtf(const BtfSource& source, const std::filesystem::path&
     Stopwatch step;
     source.readRows(y0, y0 + rows, samples.data());
     report.secondsRead += step.seconds();
-    projection.project(samples.data(), texelChannels, coefficients.data(), backend, scratch, &times);
+    projection.project(samples.data(), texelChannels, coefficients.data(), backend, scratch, &times,
+                       &report.lightStats, &report.viewStats);
     step.reset();
     const std::span<const float> block(coefficients.data(), coefficientsPerRow * rows);
     range.update(block);
@@ -112,17 +113,13 @@ CompressReport compressBtf(const BtfSource& source, const std::filesystem::path&
 
   Stopwatch step;
   const CompressEvaluation evaluation =
-      evaluateCompression(source, store, quantization, shape, options, projection);
+      evaluateCompression(source, store, quantization, shape, options);
   report.secondsEvaluate = step.seconds();
   report.train = evaluation.train;
   report.heldOut = evaluation.heldOut;
   report.evalTexels = evaluation.texels;
   report.peakValue = evaluation.peakValue;
 
-  // Fit statistics over the light and view fits are measured on the
-  // evaluation texels too (both backends report the same way).
-  report.lightStats = evaluation.lightStats;
-  report.viewStats = evaluation.viewStats;
 
   step.reset();
   report.inputSamples = static_cast<std::uint64_t>(width) * height * channels * numLights * numViews;

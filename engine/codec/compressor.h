@@ -25,7 +25,7 @@ struct CompressOptions {
   FitMode fit = FitMode::Cls;
   int bits = 8;
   std::uint64_t memoryBudget = 2ull << 30;  // bytes, the whole process
-  int evalTexels = 4096;                    // texels used for the error report
+  int evalTexels = 1024;                    // texels used for the error report (evenly spaced)
   int heldOutDirections = 200;              // (light, view) pairs, synthetic inputs only
   std::uint64_t seed = 1;                   // held-out directions
   bool quiet = false;

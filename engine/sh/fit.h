@@ -8,8 +8,8 @@
 // samples with solid-angle weights. A = Q Λ Qᵀ is decomposed once per
 // direction set; with b' = Qᵀb, ‖c(λ)‖² = Σ b'ᵢ²/(Λᵢ+λ)² is monotone in λ, so λ
 // is found per function by Newton's method on 1/‖c(λ)‖ (nearly linear and
-// convex: after the first step the iterates approach the root from the
-// feasible side; Moré & Sorensen 1983) in O(k) a step.
+// convex, so every step lands on the feasible side; Moré & Sorensen 1983) in
+// O(k) a step: a single-precision SIMD phase, then one double-precision step.
 // Eigenvalues below kRankTolerance·Λmax are treated as exact zeros (their b'ᵢ
 // is zero in exact arithmetic): the fit is then the minimum-norm solution.
 #include <Eigen/Core>
@@ -84,13 +84,22 @@ private:
 
   int bands_;
   FitMode mode_;
-  Eigen::VectorXd lambda_;  // Λ in double for the λ search
+  Eigen::VectorXd lambda_;      // Λ in double for the λ search
+  Eigen::VectorXd lambdaSafe_;  // Λ with null directions set to 1 (their b' is 0)
+  Eigen::VectorXf lambdaSafeF_;
+  Eigen::VectorXd invLambda2_;  // 1/Λ², 0 for null directions
   Matrix projection_;
   Vector eigenvalues_;
   Matrix eigenvectors_;
   Vector weights_;
   FitConditioning conditioning_;
 };
+
+// Statistics of a fit measured from its inputs and outputs alone (for
+// backends that do not report them, e.g. the GPU): E from the samples, ‖c‖²
+// from the coefficients; `constrained` counts functions at the bound
+// (‖c‖² >= E(1 − 1e-5)).
+FitStats measureFit(const ShFitter<float>& fitter, const float* input, std::int64_t n, const float* output);
 
 extern template class ShFitter<float>;
 extern template class ShFitter<double>;

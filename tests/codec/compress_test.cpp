@@ -88,10 +88,11 @@ TEST(Compress, SmallMemoryBudgetGivesTheSameBytes) {
   const CompressReport b = compressBtf(source, dir / "b.shbtf", narrow, cpu);
   EXPECT_EQ(a.blockRows, 24);
   EXPECT_LT(b.blockRows, 24);
-  EXPECT_EQ(readBytes(dir / "a.shbtf"), readBytes(dir / "b.shbtf"));
+  // (Compared as booleans: gtest would print megabytes of file on failure.)
+  EXPECT_TRUE(readBytes(dir / "a.shbtf") == readBytes(dir / "b.shbtf")) << "bytes depend on the block size";
   // And a second run gives the same bytes again (determinism).
   compressBtf(source, dir / "c.shbtf", wide, cpu);
-  EXPECT_EQ(readBytes(dir / "a.shbtf"), readBytes(dir / "c.shbtf"));
+  EXPECT_TRUE(readBytes(dir / "a.shbtf") == readBytes(dir / "c.shbtf")) << "two runs differ";
 }
 
 TEST(Compress, TooSmallBudgetIsAClearError) {

@@ -1,0 +1,30 @@
+#pragma once
+// engine::FitBackend on a Vulkan device: the batched SH fits of `btftile
+// compress` run in compute::GpuShFitter, one per fitter (uploads happen once).
+// The kernels do not measure the fit, so its statistics come from the inputs
+// and outputs on the CPU (engine::measureFit). Any validation message during a
+// fit is an error.
+#include "compute/context.h"
+#include "compute/sh_fit_gpu.h"
+#include "engine/codec/fit_backend.h"
+
+#include <map>
+#include <memory>
+
+namespace btf::compute {
+
+class GpuFitBackend final : public engine::FitBackend {
+public:
+  explicit GpuFitBackend(std::unique_ptr<Context> context);
+  ~GpuFitBackend() override;
+  std::string name() const override;
+  void fit(const engine::ShFitter<float>& fitter, const float* input, std::int64_t n, float* output,
+           engine::FitStats* stats) override;
+  const Context& context() const { return *context_; }
+
+private:
+  std::unique_ptr<Context> context_;
+  std::map<const engine::ShFitter<float>*, std::unique_ptr<GpuShFitter>> fitters_;
+};
+
+}  // namespace btf::compute

@@ -30,6 +30,9 @@ endif()
 if(BTFTILE_SANITIZE)
   target_compile_options(btftile_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(btftile_options INTERFACE -fsanitize=address,undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++
+  # (std::regex, std::function) once the sanitizers instrument the code.
+  target_compile_options(btftile_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

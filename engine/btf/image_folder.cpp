@@ -1,7 +1,7 @@
 // Reader and writer of UBO2003/UTIA image-folder BTFs (see image_folder.h).
 #include "engine/btf/image_folder.h"
 
-#include "engine/btf/srgb.h"
+#include "engine/util/srgb.h"
 #include "engine/util/error.h"
 #include "engine/util/progress.h"
 

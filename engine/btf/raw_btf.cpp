@@ -1,7 +1,7 @@
 // The .btfraw container (format in raw_btf.h): streamed writer and pread reader.
 #include "engine/btf/raw_btf.h"
 
-#include "engine/btf/srgb.h"
+#include "engine/util/srgb.h"
 #include "engine/btf/synthetic.h"
 #include "engine/util/atomic_file.h"
 #include "engine/util/error.h"

@@ -40,18 +40,18 @@ void ShBtfShape::validate(const std::string& what) const {
 
 ShBtf::ShBtf(ShBtfShape shape, std::vector<float> scale, std::vector<float> offset, std::vector<std::uint8_t> data,
              nlohmann::json metadata)
-    : shape_(shape), scale_(std::move(scale)), offset_(std::move(offset)), data_(std::move(data)),
+    : shape_(shape), quantization_{shape.bits, std::move(scale), std::move(offset)}, data_(std::move(data)),
       metadata_(std::move(metadata)) {
-  BTF_CHECK(scale_.size() == static_cast<std::size_t>(shape_.layers()));
-  BTF_CHECK(offset_.size() == scale_.size());
+  BTF_CHECK(quantization_.scale.size() == static_cast<std::size_t>(shape_.layers()));
+  BTF_CHECK(quantization_.offset.size() == quantization_.scale.size());
   BTF_CHECK(data_.size() == shape_.texels() * static_cast<std::uint64_t>(shape_.layers()));
 }
 
 void ShBtf::texelCoefficients(int x, int y, float* out) const {
   BTF_DCHECK(x >= 0 && y >= 0 && x < shape_.width && y < shape_.height);
-  const int layers = shape_.layers();
+  const auto layers = static_cast<std::size_t>(shape_.layers());
   const std::uint8_t* q = data_.data() + (static_cast<std::size_t>(y) * shape_.width + x) * layers;
-  for (int i = 0; i < layers; ++i) out[i] = offset_[static_cast<std::size_t>(i)] + scale_[static_cast<std::size_t>(i)] * q[i];
+  quantization_.dequantize({q, layers}, {out, layers});
 }
 
 float reconstructChannel(const float* coefficients, std::span<const double> yLight, std::span<const double> yView) {

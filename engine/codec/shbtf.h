@@ -9,6 +9,8 @@
 //   "SHBTF001" | uint32 header bytes | JSON header | pad to 16 |
 //   float scale[layers] | float offset[layers] | uint8 q[height][width][layers]
 // with layer = (channel · k_l + j_l) · k_v + j_v. Written atomically.
+#include "engine/codec/quantize.h"
+
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
@@ -42,8 +44,8 @@ public:
         nlohmann::json metadata);
 
   const ShBtfShape& shape() const { return shape_; }
-  const std::vector<float>& scale() const { return scale_; }
-  const std::vector<float>& offset() const { return offset_; }
+  const std::vector<float>& scale() const { return quantization_.scale; }
+  const std::vector<float>& offset() const { return quantization_.offset; }
   const std::vector<std::uint8_t>& data() const { return data_; }
   // Free-form provenance: source, fit, compression report.
   const nlohmann::json& metadata() const { return metadata_; }
@@ -56,7 +58,7 @@ public:
 
 private:
   ShBtfShape shape_;
-  std::vector<float> scale_, offset_;
+  LayerQuantization quantization_;
   std::vector<std::uint8_t> data_;
   nlohmann::json metadata_;
 };

@@ -2,6 +2,7 @@
 
 #include "engine/util/atomic_file.h"
 #include "engine/util/error.h"
+#include "engine/util/srgb.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -19,16 +20,6 @@ std::string lowerExtension(const std::filesystem::path& path) {
 }
 
 }  // namespace
-
-float srgbEncode(float linear) {
-  const float x = std::clamp(linear, 0.0f, 1.0f);
-  return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
-}
-
-float srgbDecode(float encoded) {
-  const float x = std::clamp(encoded, 0.0f, 1.0f);
-  return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f);
-}
 
 void writeImage(const std::filesystem::path& path, const Image& image, const ImageWriteOptions& options) {
   const std::string ext = lowerExtension(path);
@@ -48,7 +39,7 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Ima
   } else {
     std::vector<unsigned char> bytes(image.rgb.size());
     for (std::size_t i = 0; i < bytes.size(); ++i)
-      bytes[i] = static_cast<unsigned char>(std::lround(255.0f * srgbEncode(image.rgb[i] * options.exposure)));
+      bytes[i] = encodeSrgb8(image.rgb[i] * options.exposure);
     OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
     ok = out->open(temp.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
   }
@@ -75,7 +66,7 @@ Image readImage(const std::filesystem::path& path) {
   for (int i = 0; i < spec.width * spec.height; ++i)
     for (int c = 0; c < 3; ++c) {
       const float v = pixels[static_cast<std::size_t>(i) * spec.nchannels + std::min(c, spec.nchannels - 1)];
-      image.rgb[static_cast<std::size_t>(i) * 3 + c] = encoded ? srgbDecode(v) : v;
+      image.rgb[static_cast<std::size_t>(i) * 3 + c] = encoded ? static_cast<float>(srgbToLinear(v)) : v;
     }
   return image;
 }

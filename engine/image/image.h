@@ -24,9 +24,6 @@ struct Image {
   }
 };
 
-float srgbEncode(float linear);  // [0,1] → [0,1], IEC 61966-2-1
-float srgbDecode(float encoded);
-
 struct ImageWriteOptions {
   float exposure = 1.0f;  // linear multiplier before tone mapping (8-bit formats only)
 };

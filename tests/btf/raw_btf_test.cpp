@@ -1,5 +1,5 @@
 #include "engine/btf/raw_btf.h"
-#include "engine/btf/srgb.h"
+#include "engine/util/srgb.h"
 #include "engine/util/error.h"
 #include "test_helpers.h"
 

@@ -1,0 +1,205 @@
+// The graph-cut filling loop of paper §3.2.2 (used again for the interior,
+// §3.2.4), with patch placement and seam costs after Kwatra et al. 2003,
+// "Graphcut Textures" (§3.1 entire patch matching, §3.2 seam refinement).
+//
+// Per-texel similarity errors E start at +∞ on the empty region. A candidate
+// patch is cut against the canvas; the texels it affects are those that take
+// the new patch and the old texels beside the new seam. Their errors after the
+// cut are the seam errors of graph_cut.h (0 inside the patch), old texels
+// keeping the larger of their old and new seam error; the patch is applied
+// only when that sum is below the current sum over the same texels.
+#include "engine/synth/graph_cut_fill.h"
+
+#include "engine/synth/graph_cut.h"
+#include "engine/synth/patch_search.h"
+#include "engine/util/error.h"
+#include "engine/util/resources.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace btf::engine {
+
+namespace {
+
+constexpr double kEmpty = std::numeric_limits<double>::infinity();
+constexpr int kCandidatesKept = 8;
+
+struct Target {
+  int x = -1, y = -1;
+  bool refine = false;
+};
+
+// The next texel to cover: the first empty region texel in raster order, or,
+// once full, the worst texel still worth trying (ties by index). x < 0: none.
+Target pickTarget(const Canvas& canvas, std::span<const std::uint8_t> region, const std::vector<double>& error,
+                  const std::vector<int>& attempts, int maxAttempts) {
+  Target best;
+  double worst = -1;
+  for (int y = 0; y < canvas.height(); ++y)
+    for (int x = 0; x < canvas.width(); ++x) {
+      const std::size_t i = canvas.index(x, y);
+      if (!region[i]) continue;
+      if (!canvas.filled(x, y)) return {x, y, false};
+      if (attempts[i] < maxAttempts && error[i] > worst) {
+        worst = error[i];
+        best = {x, y, true};
+      }
+    }
+  return best;
+}
+
+// Window origin on one axis: the target sits a quarter (filling: overlap up
+// and left, where raster order has already filled) or a half (refinement:
+// centred) into the patch, moved by a seeded jitter of up to size/8 and
+// clamped to the canvas. The window always contains the target.
+int windowOrigin(int target, int size, int extent, bool refine, std::uint64_t random) {
+  const int jitterRange = std::max(1, size / 8);
+  const int jitter = static_cast<int>(random % static_cast<std::uint64_t>(jitterRange));
+  const int origin = refine ? target - size / 2 + jitter - jitterRange / 2 : target - size / 4 - jitter;
+  return std::clamp(origin, std::max(0, target - size + 1), std::min(extent - size, target));
+}
+
+struct Totals {
+  double total = 0, max = 0;
+};
+
+Totals regionTotals(std::span<const std::uint8_t> region, const std::vector<double>& error) {
+  Totals t;
+  for (std::size_t i = 0; i < error.size(); ++i)
+    if (region[i]) {
+      t.total += error[i];
+      t.max = std::max(t.max, error[i]);
+    }
+  return t;
+}
+
+}  // namespace
+
+FillResult graphCutFill(const Exemplar& exemplar, Canvas& canvas, std::span<const std::uint8_t> region,
+                        const FillOptions& options) {
+  const Stopwatch clock;
+  const int pw = options.patchWidth, ph = options.patchHeight;
+  const int width = canvas.width(), height = canvas.height(), dims = canvas.dims();
+  if (dims != exemplar.dims()) fail("graph-cut fill: canvas has {} coefficients, exemplar {}", dims, exemplar.dims());
+  if (region.size() != static_cast<std::size_t>(width) * height)
+    fail("graph-cut fill: region mask has {} texels, canvas {}×{}", region.size(), width, height);
+  if (pw < 2 || ph < 2 || pw > exemplar.width() || ph > exemplar.height() || pw > width || ph > height)
+    fail("graph-cut fill: patch {}×{} must be ≥ 2 and fit the {}×{} exemplar and the {}×{} canvas", pw, ph,
+         exemplar.width(), exemplar.height(), width, height);
+  if (options.maxIterations < 0 || options.maxAttempts < 1 || options.tolerance < 0)
+    fail("graph-cut fill: maxIterations ≥ 0, maxAttempts ≥ 1 and tolerance ≥ 0 are required");
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      if (region[canvas.index(x, y)])
+        canvas.clear(x, y);
+      else if (!canvas.filled(x, y))
+        fail("graph-cut fill: texel ({}, {}) is outside the region but has no content", x, y);
+    }
+
+  const SearchSpace space(exemplar, options.searchRank);
+  if (options.coreRadius < 0) fail("graph-cut fill: coreRadius {} must be ≥ 0", options.coreRadius);
+  const int coreRadius = options.coreRadius;
+  const std::size_t texels = static_cast<std::size_t>(width) * height;
+  FillResult result;
+  std::vector<double>& error = result.texelError;
+  error.assign(texels, 0.0);
+  for (std::size_t i = 0; i < texels; ++i)
+    if (region[i]) error[i] = kEmpty;
+  std::vector<int> attempts(texels, 0);
+  FillStats& stats = result.stats;
+
+  // Window buffers, reused across iterations.
+  const std::size_t windowTexels = static_cast<std::size_t>(pw) * ph;
+  std::vector<float> oldValues(windowTexels * dims), newValues(windowTexels * dims);
+  std::vector<std::uint8_t> hasOld(windowTexels);
+  std::vector<SeamConstraint> constraints(windowTexels);
+  std::vector<double> keepOldCost(windowTexels);
+  std::vector<double> after(windowTexels);
+  std::vector<std::uint8_t> affected(windowTexels);
+
+  for (; stats.iterations < options.maxIterations; ++stats.iterations) {
+    const Target target = pickTarget(canvas, region, error, attempts, options.maxAttempts);
+    if (target.x < 0) break;
+    if (target.refine) {
+      const Totals t = regionTotals(region, error);
+      if (t.total <= options.maxTotalError && t.max <= options.maxTexelError) break;
+    }
+    const std::uint64_t random = mixSeed(options.seed, static_cast<std::uint64_t>(stats.iterations));
+    const PatchWindow window{windowOrigin(target.x, pw, width, target.refine, mixSeed(random, 1)),
+                             windowOrigin(target.y, ph, height, target.refine, mixSeed(random, 2)), pw, ph};
+    const PatchSearchResult search = searchPatches(space, canvas, window, kCandidatesKept);
+    const Candidate chosen = chooseCandidate(search, options.tolerance, mixSeed(random, 3));
+
+    for (int j = 0; j < ph; ++j)
+      for (int i = 0; i < pw; ++i) {
+        const int cx = window.x + i, cy = window.y + j;
+        const std::size_t w = static_cast<std::size_t>(j) * pw + i, c = canvas.index(cx, cy);
+        std::copy_n(canvas.texel(cx, cy), dims, oldValues.data() + w * dims);
+        std::copy_n(exemplar.texel(chosen.x + i, chosen.y + j), dims, newValues.data() + w * dims);
+        hasOld[w] = canvas.filled(cx, cy) ? 1 : 0;
+        keepOldCost[w] = target.refine && region[c] ? error[c] : 0.0;
+        SeamConstraint constraint = SeamConstraint::kFree;
+        if (!region[c]) {
+          constraint = SeamConstraint::kKeepOld;  // fixed content
+        } else if (target.refine && std::abs(cx - target.x) <= coreRadius && std::abs(cy - target.y) <= coreRadius) {
+          constraint = SeamConstraint::kTakeNew;
+        } else if (hasOld[w]) {
+          // A new texel beside filled content outside the window would form a
+          // seam the cut cannot price (B is unknown there): keep it old.
+          const bool besideOutside = (i == 0 && cx > 0 && canvas.filled(cx - 1, cy)) ||
+                                     (i == pw - 1 && cx + 1 < width && canvas.filled(cx + 1, cy)) ||
+                                     (j == 0 && cy > 0 && canvas.filled(cx, cy - 1)) ||
+                                     (j == ph - 1 && cy + 1 < height && canvas.filled(cx, cy + 1));
+          if (besideOutside) constraint = SeamConstraint::kKeepOld;
+        }
+        constraints[w] = constraint;
+      }
+
+    const SeamCut cut = cutSeam({pw, ph, dims, oldValues, hasOld, newValues, exemplar.weights(), constraints,
+                                 target.refine ? std::span<const double>(keepOldCost) : std::span<const double>()});
+
+    // Affected texels and their errors after the cut.
+    double before = 0, proposed = 0;
+    for (int j = 0; j < ph; ++j)
+      for (int i = 0; i < pw; ++i) {
+        const std::size_t w = static_cast<std::size_t>(j) * pw + i;
+        const bool isNew = cut.takesNew[w] != 0;
+        const bool onSeam = (i > 0 && cut.takesNew[w - 1] != cut.takesNew[w]) ||
+                            (i + 1 < pw && cut.takesNew[w + 1] != cut.takesNew[w]) ||
+                            (j > 0 && cut.takesNew[w - pw] != cut.takesNew[w]) ||
+                            (j + 1 < ph && cut.takesNew[w + pw] != cut.takesNew[w]);
+        const std::size_t c = canvas.index(window.x + i, window.y + j);
+        affected[w] = (isNew || onSeam) && region[c] ? 1 : 0;
+        if (!affected[w]) continue;
+        after[w] = isNew ? cut.seamError[w] : std::max(error[c], static_cast<double>(cut.seamError[w]));
+        before += error[c];
+        proposed += after[w];
+      }
+    if (!(proposed < before)) {
+      ++stats.patchesRejected;
+      ++attempts[canvas.index(target.x, target.y)];
+      continue;
+    }
+    ++stats.patchesApplied;
+    for (int j = 0; j < ph; ++j)
+      for (int i = 0; i < pw; ++i) {
+        const std::size_t w = static_cast<std::size_t>(j) * pw + i;
+        if (!affected[w]) continue;
+        const int cx = window.x + i, cy = window.y + j;
+        if (cut.takesNew[w]) canvas.set(cx, cy, newValues.data() + w * dims);
+        error[canvas.index(cx, cy)] = after[w];
+      }
+  }
+
+  const Totals t = regionTotals(region, error);
+  stats.totalError = t.total;
+  stats.maxTexelError = t.max;
+  stats.filled = std::isfinite(t.max);
+  stats.converged = stats.filled && t.total <= options.maxTotalError && t.max <= options.maxTexelError;
+  stats.seconds = clock.seconds();
+  return result;
+}
+
+}  // namespace btf::engine

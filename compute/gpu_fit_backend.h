@@ -8,7 +8,7 @@
 #include "compute/sh_fit_gpu.h"
 #include "engine/codec/fit_backend.h"
 
-#include <map>
+#include <vector>
 #include <memory>
 
 namespace btf::compute {
@@ -23,8 +23,18 @@ public:
   const Context& context() const { return *context_; }
 
 private:
+  // Uploaded fitters, recognised by content: a fitter's address alone is not
+  // an identity (a new fitter may reuse a freed one's address).
+  struct Uploaded {
+    engine::FitMode mode;
+    Eigen::MatrixXf projection;
+    Eigen::VectorXf weights;
+    std::unique_ptr<GpuShFitter> gpu;
+  };
+  GpuShFitter& upload(const engine::ShFitter<float>& fitter);
+
   std::unique_ptr<Context> context_;
-  std::map<const engine::ShFitter<float>*, std::unique_ptr<GpuShFitter>> fitters_;
+  std::vector<Uploaded> fitters_;
 };
 
 }  // namespace btf::compute

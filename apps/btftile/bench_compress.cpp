@@ -54,7 +54,7 @@ double referenceProductSeconds(int lightBands, int viewBands, int lights, int vi
 }
 
 struct BenchArgs {
-  std::string preset = "wrinkles";
+  std::vector<std::string> presets = {"wrinkles"};
   int size = 64;
   std::vector<int> bands = {2, 3, 4, 5, 6, 7, 8};
   std::vector<std::string> fits = {"cls", "ls"};
@@ -63,23 +63,29 @@ struct BenchArgs {
   std::string dirs = "ubo2003";
 };
 
+// The input of one preset, as an 8-bit .btfraw in the output folder (the
+// form a user compresses), generated once.
+std::filesystem::path benchInput(const std::filesystem::path& out, const std::string& preset, int size,
+                                 const engine::DirectionSet& dirs, bool quiet) {
+  const auto input = out / fmt::format("compress_{}_{}.btfraw", preset, size);
+  const engine::SyntheticSource source(
+      engine::SyntheticBtf::fromSpec({{"preset", preset}, {"size", size}, {"seed", 1}}), dirs, dirs);
+  Progress progress("generate", engine::rawWriteProgressTotal(size, {}), quiet);
+  engine::writeRawBtf(input, source, engine::SampleType::U8, &progress);
+  progress.finish();
+  return input;
+}
+
 void runBenchCompress(const BenchArgs& args, const GlobalOptions& global) {
   const std::filesystem::path out(args.out);
   std::filesystem::create_directories(out);
-  const auto input = out / fmt::format("compress_{}_{}.btfraw", args.preset, args.size);
   const engine::DirectionSet dirs = engine::DirectionSet::byName(args.dirs);
-  {
-    const engine::SyntheticSource source(
-        engine::SyntheticBtf::fromSpec({{"preset", args.preset}, {"size", args.size}, {"seed", 1}}), dirs, dirs);
-    Progress progress("generate", engine::rawWriteProgressTotal(args.size, {}), global.quiet);
-    engine::writeRawBtf(input, source, engine::SampleType::U8, &progress);
-    progress.finish();
-  }
-  const auto source = engine::openBtf(input, 1ull << 30);
-
   Table table({"preset", "size", "bands", "fit", "device", "seconds", "projection_s", "eigen_product_s",
                "projection_over_eigen", "texels_per_s", "rmse_train", "rmse_train_q", "rmse_heldout",
                "rmse_heldout_q", "max_norm2_over_e", "output_bytes"});
+  for (const std::string& preset : args.presets) {
+  const auto input = benchInput(out, preset, args.size, dirs, global.quiet);
+  const auto source = engine::openBtf(input, 1ull << 30);
   for (const std::string& device : args.devices) {
     std::unique_ptr<engine::FitBackend> backend;
     try {
@@ -100,17 +106,20 @@ void runBenchCompress(const BenchArgs& args, const GlobalOptions& global) {
                                                                            static_cast<std::int64_t>(report.width) *
                                                                                report.height * 3)
                                                  : 0.0;
-        table.addRow({args.preset, static_cast<long long>(args.size), static_cast<long long>(bands), fit, device,
+        table.addRow({preset, static_cast<long long>(args.size), static_cast<long long>(bands), fit, device,
                       report.secondsTotal, projection, reference, reference > 0 ? projection / reference : 0.0,
                       report.width * report.height / report.secondsTotal, report.train.rmse,
                       report.train.rmseQuantized, report.heldOut.rmse, report.heldOut.rmseQuantized,
                       std::max(report.lightStats.maxNormRatio, report.viewStats.maxNormRatio),
                       static_cast<long long>(report.outputBytes)});
         if (!global.quiet)
-          fmt::print(stderr, "bench compress: {} bands {} {}: {:.2f} s, held-out RMSE {:.5f} (quantized {:.5f})\n",
-                     device, bands, fit, report.secondsTotal, report.heldOut.rmse, report.heldOut.rmseQuantized);
+          fmt::print(stderr, "bench compress: {} {} bands {} {}: {:.2f} s, held-out RMSE {:.5f} (quantized {:.5f})\n",
+                     preset, device, bands, fit, report.secondsTotal, report.heldOut.rmse,
+                     report.heldOut.rmseQuantized);
       }
     }
+  }
+  std::filesystem::remove(input);
   }
   std::filesystem::remove(out / "bench_tmp.shbtf");
   fmt::print("{}", table.toText());
@@ -127,7 +136,9 @@ void addBenchCompress(CLI::App& bench, const GlobalOptions& global, Action& acti
       "Compression benchmark: bands × fit × device on a synthetic BTF — time, texels/s, RMSE at\n"
       "training and held-out directions (before and after quantization), output size, and the\n"
       "projection time over the time of plain Eigen products with the same shapes and FLOPs.");
-  cmd->add_option("--preset", args->preset, "Synthetic preset")->capture_default_str();
+  cmd->add_option("--presets", args->presets, "Synthetic presets (comma-separated, or 'all')")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--size", args->size, "Texels per side")->capture_default_str();
   cmd->add_option("--dirs", args->dirs, "Direction set")->capture_default_str();
   cmd->add_option("--bands", args->bands, "SH bands to try (light = view)")->delimiter(',')->capture_default_str();
@@ -136,7 +147,12 @@ void addBenchCompress(CLI::App& bench, const GlobalOptions& global, Action& acti
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Folder for compress.csv / compress.json")->capture_default_str();
-  cmd->callback([args, &global, &action] { action = [args, &global] { runBenchCompress(*args, global); }; });
+  cmd->callback([args, &global, &action] {
+    action = [args, &global] {
+      if (args->presets == std::vector<std::string>{"all"}) args->presets = engine::syntheticPresetNames();
+      runBenchCompress(*args, global);
+    };
+  });
 }
 
 }  // namespace btf::app

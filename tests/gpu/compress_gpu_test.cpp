@@ -24,18 +24,23 @@ TEST_F(CompressGpuTest, MatchesTheCpuPathForEveryPreset) {
   ASSERT_TRUE(created.ok()) << created.error();
   GpuFitBackend gpu(std::move(created).value());
   engine::CpuFitBackend cpu;
+  // One backend for every run, at changing bands: each compression's fitters
+  // are new objects (possibly at a freed fitter's address), so the backend
+  // must not serve a stale upload.
+  int run = 0;
   for (const std::string& preset : engine::syntheticPresetNames()) {
+    const int bands = 3 + run++ % 3;
     const engine::SyntheticSource source(
         engine::SyntheticBtf::fromSpec({{"preset", preset}, {"size", 10}, {"seed", 2}}),
         engine::DirectionSet::ubo2003(), engine::DirectionSet::ubo2003());
     engine::CompressOptions opts;
-    opts.lightBands = opts.viewBands = 5;
+    opts.lightBands = opts.viewBands = bands;
     opts.quiet = true;
     opts.heldOutDirections = 20;
     const auto a = engine::compressBtf(source, dir / "cpu.shbtf", opts, cpu);
     const auto b = engine::compressBtf(source, dir / "gpu.shbtf", opts, gpu);
     // The error reports agree closely...
-    EXPECT_NEAR(b.train.rmse, a.train.rmse, 1e-3 * a.train.rmse + 1e-6) << preset;
+    EXPECT_NEAR(b.train.rmse, a.train.rmse, 1e-3 * a.train.rmse + 1e-6) << preset << " at " << bands << " bands";
     EXPECT_NEAR(b.heldOut.rmseQuantized, a.heldOut.rmseQuantized, 2e-2 * a.heldOut.rmseQuantized + 1e-6) << preset;
     EXPECT_LE(b.lightStats.maxNormRatio, 1 + 1e-4) << preset;
     // ...and so do the reconstructions from the two files. Tolerance: the

@@ -5,7 +5,7 @@
 # images into out/. Needs nothing from outside the repository.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/bootstrap.sh
+scripts/bootstrap.sh --target btftile  # the tests are built by scripts/test.sh
 bin=build/bin/btftile
 out=out
 mkdir -p "$out"

@@ -2,6 +2,9 @@
 #include "apps/btftile/commands.h"
 #include "engine/btf/btf_source.h"
 #include "engine/codec/shbtf.h"
+#include "engine/mesh/mesh_io.h"
+#include "engine/mesh/topology.h"
+#include "engine/mesh/validation.h"
 #include "engine/util/error.h"
 #include "engine/util/resources.h"
 
@@ -28,6 +31,36 @@ nlohmann::json shbtfInfo(const std::filesystem::path& path) {
           {"metadata", shbtf.metadata()}};
 }
 
+bool hasMeshExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".gltf" || ext == ".glb";
+}
+
+nlohmann::json meshInfo(const std::filesystem::path& path) {
+  engine::LoadReport load;
+  const engine::TriangleMesh mesh = engine::loadMesh(path, {}, &load);
+  const engine::MeshTopology topology(mesh);
+  const engine::ValidationReport validation = engine::validateMesh(mesh, topology);
+  nlohmann::json components = nlohmann::json::array();
+  for (const auto& c : topology.components())
+    components.push_back({{"triangles", c.triangleCount}, {"vertices", c.vertexCount}, {"genus", c.genus},
+                          {"boundary_loops", c.boundaryLoops}, {"closed", c.closed}, {"manifold", c.manifold},
+                          {"oriented", c.oriented}});
+  const engine::BoundingBox box = engine::boundingBox(mesh);
+  return {{"type", "mesh"},
+          {"file", path.string()},
+          {"format", engine::meshFormatName(load.format)},
+          {"vertices", static_cast<long long>(mesh.positions.size())},
+          {"triangles", mesh.triangleCount()},
+          {"welded_vertices", load.weldedVertices},
+          {"has_uvs", !mesh.uvs.empty()},
+          {"bounding_box", {{"min", {box.min.x(), box.min.y(), box.min.z()}}, {"max", {box.max.x(), box.max.y(), box.max.z()}}}},
+          {"components", components},
+          {"valid", validation.ok()},
+          {"problems", validation.ok() ? std::string("none") : validation.summary(mesh)}};
+}
+
 void printText(const nlohmann::json& info) {
   // Flat "key: value" lines; nested objects indented.
   auto print = [](auto&& self, const nlohmann::json& j, int indent) -> void {
@@ -50,7 +83,7 @@ void printText(const nlohmann::json& info) {
 void addInfoCommand(CLI::App& app, const GlobalOptions&, Action& action) {
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  auto* cmd = app.add_subcommand("info", "Describe a file: .shbtf, .btfraw, Bonn .btf or a UBO2003 image folder");
+  auto* cmd = app.add_subcommand("info", "Describe a file: .shbtf, .btfraw, Bonn .btf, a UBO2003 image folder or a mesh (.obj, .ply, .off, .gltf, .glb)");
   cmd->add_option("file", *file, "File or folder to describe")->required();
   cmd->add_flag("--json", *json, "Print JSON instead of text");
   cmd->callback([file, json, &action] {
@@ -60,6 +93,8 @@ void addInfoCommand(CLI::App& app, const GlobalOptions&, Action& action) {
       nlohmann::json info;
       if (engine::isShBtfFile(path)) {
         info = shbtfInfo(path);
+      } else if (hasMeshExtension(path)) {
+        info = meshInfo(path);
       } else {
         info = engine::openBtf(path, 256ull << 20)->info();
       }

@@ -4,6 +4,7 @@
 #include "engine/btf/synthetic.h"
 #include "engine/codec/shbtf.h"
 #include "engine/image/image.h"
+#include "engine/sh/basis.h"
 #include "engine/util/error.h"
 
 #include <fmt/format.h>
@@ -70,9 +71,15 @@ engine::Image imageOfShBtf(const std::filesystem::path& path, const engine::Dire
                            const engine::Direction& view) {
   const engine::ShBtf shbtf = engine::loadShBtf(path);
   engine::Image image(shbtf.shape().width, shbtf.shape().height);
+  if (light.vector().z() <= 0 || view.vector().z() <= 0) return image;  // below the horizon: black
+  // The basis is the same for every texel: evaluate it once.
+  const Eigen::VectorXd yl = engine::evalSh(shbtf.shape().lightBands, light.vector());
+  const Eigen::VectorXd yv = engine::evalSh(shbtf.shape().viewBands, view.vector());
+  const std::span<const double> yLight(yl.data(), static_cast<std::size_t>(yl.size()));
+  const std::span<const double> yView(yv.data(), static_cast<std::size_t>(yv.size()));
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) image.at(x, y) = shbtf.evaluate(x, y, light.vector(), view.vector());
+    for (int x = 0; x < image.width; ++x) image.at(x, y) = shbtf.evaluate(x, y, yLight, yView);
   return image;
 }
 

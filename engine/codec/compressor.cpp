@@ -120,11 +120,8 @@ CompressReport compressBtf(const BtfSource& source, const std::filesystem::path&
   report.evalTexels = evaluation.texels;
   report.peakValue = evaluation.peakValue;
 
-
   step.reset();
   report.inputSamples = static_cast<std::uint64_t>(width) * height * channels * numLights * numViews;
-  report.peakMemory = peakResidentBytes();
-  report.secondsTotal = total.seconds();
   {
     ShBtfWriter writer(output, shape, quantization.scale, quantization.offset,
                        nlohmann::json{{"source", report.source}, {"fit", report.fit},

@@ -67,15 +67,20 @@ float reconstructChannel(const float* coefficients, std::span<const double> yLig
 
 Eigen::Vector3f ShBtf::evaluate(int x, int y, const Eigen::Vector3d& light, const Eigen::Vector3d& view) const {
   if (light.z() <= 0 || view.z() <= 0) return Eigen::Vector3f::Zero();
-  std::vector<float> c(static_cast<std::size_t>(shape_.layers()));
-  texelCoefficients(x, y, c.data());
   const Eigen::VectorXd yl = evalSh(shape_.lightBands, light);
   const Eigen::VectorXd yv = evalSh(shape_.viewBands, view);
+  return evaluate(x, y, std::span<const double>(yl.data(), static_cast<std::size_t>(yl.size())),
+                  std::span<const double>(yv.data(), static_cast<std::size_t>(yv.size())));
+}
+
+Eigen::Vector3f ShBtf::evaluate(int x, int y, std::span<const double> yLight, std::span<const double> yView) const {
+  BTF_DCHECK(yLight.size() == static_cast<std::size_t>(shape_.lightCoefficients()));
+  BTF_DCHECK(yView.size() == static_cast<std::size_t>(shape_.viewCoefficients()));
+  std::vector<float> c(static_cast<std::size_t>(shape_.layers()));
+  texelCoefficients(x, y, c.data());
   const std::size_t block = static_cast<std::size_t>(shape_.lightCoefficients() * shape_.viewCoefficients());
   Eigen::Vector3f rgb;
-  for (int ch = 0; ch < 3; ++ch)
-    rgb[ch] = reconstructChannel(c.data() + static_cast<std::size_t>(ch) * block, {yl.data(), static_cast<std::size_t>(yl.size())},
-                                 {yv.data(), static_cast<std::size_t>(yv.size())});
+  for (int ch = 0; ch < 3; ++ch) rgb[ch] = reconstructChannel(c.data() + static_cast<std::size_t>(ch) * block, yLight, yView);
   return rgb;
 }
 

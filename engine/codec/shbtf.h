@@ -55,6 +55,9 @@ public:
   // Reconstructed RGB radiance at texel (x, y) for unit light/view vectors in
   // the tile frame (z = normal). Directions below the horizon give 0.
   Eigen::Vector3f evaluate(int x, int y, const Eigen::Vector3d& light, const Eigen::Vector3d& view) const;
+  // The same with the basis already evaluated (y(l): k_l values, y(v): k_v), for
+  // callers that reconstruct many texels under one (light, view).
+  Eigen::Vector3f evaluate(int x, int y, std::span<const double> yLight, std::span<const double> yView) const;
 
 private:
   ShBtfShape shape_;

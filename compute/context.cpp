@@ -16,6 +16,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
   InstanceOptions instanceOptions;
   instanceOptions.validation = options.validation || validationRequestedByEnvironment();
   instanceOptions.log = context->log_.get();
+  instanceOptions.extensions = options.instanceExtensions;
   Result<Instance> instance = createInstance(instanceOptions);
   if (!instance) return R::failure(instance.error());
   context->instance_ = instance.value();
@@ -38,6 +39,11 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
   c.info_ = devices[chosen.value()];
   c.physicalDevice_ = physical[chosen.value()];
   c.queueFamily_ = static_cast<std::uint32_t>(c.info_.computeQueueFamily);
+  if (options.graphics) {
+    if (c.info_.graphicsQueueFamily < 0)
+      return R::failure(fmt::format("'{}' has no queue family that does both graphics and compute", c.info_.name));
+    c.queueFamily_ = static_cast<std::uint32_t>(c.info_.graphicsQueueFamily);
+  }
   c.apiVersion_ = std::min(c.info_.apiVersion, c.instance_.apiVersion);
   if (c.apiVersion_ < VK_API_VERSION_1_3)
     return R::failure(fmt::format("the Vulkan loader offers only Vulkan {}; btftile's shaders need 1.3 (update libvulkan1)",
@@ -55,7 +61,8 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
   queueInfo.queueFamilyIndex = c.queueFamily_;
   queueInfo.queueCount = 1;
   queueInfo.pQueuePriorities = &priority;
-  const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+  std::vector<const char*> extensions{VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+  for (const std::string& name : options.deviceExtensions) extensions.push_back(name.c_str());
   // Device selection checked support; LocalSizeId (emitted by glslang for
   // Vulkan 1.3) needs it enabled.
   VkPhysicalDeviceVulkan13Features features13{};
@@ -66,8 +73,8 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
   deviceInfo.pNext = &features13;
   deviceInfo.queueCreateInfoCount = 1;
   deviceInfo.pQueueCreateInfos = &queueInfo;
-  deviceInfo.enabledExtensionCount = 1;
-  deviceInfo.ppEnabledExtensionNames = extensions;
+  deviceInfo.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
+  deviceInfo.ppEnabledExtensionNames = extensions.data();
   const VkResult created = vkCreateDevice(c.physicalDevice_, &deviceInfo, nullptr, &c.device_);
   if (created != VK_SUCCESS)
     return R::failure(fmt::format("could not create a Vulkan device on '{}': vkCreateDevice returned {}", c.info_.name,

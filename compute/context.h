@@ -31,6 +31,12 @@ struct ContextOptions {
   // not: device buffers are never mapped, so every transfer takes the staging
   // path. For tests of that path on lavapipe.
   bool forceStaging = false;
+  // The queue must also do graphics (raster renderer, viewer): a family with
+  // graphics and compute is chosen; creation fails if the device has none.
+  bool graphics = false;
+  // Extra instance and device extensions (the viewer's surface and swapchain).
+  std::vector<std::string> instanceExtensions;
+  std::vector<std::string> deviceExtensions;
 };
 
 class Context {

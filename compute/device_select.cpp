@@ -128,8 +128,9 @@ DeviceInfo describeDevice(VkPhysicalDevice device, std::uint32_t index) {
   vkGetPhysicalDeviceQueueFamilyProperties(device, &familyCount, families.data());
   for (std::uint32_t f = 0; f < familyCount; ++f) {
     if (families[f].queueCount > 0 && (families[f].queueFlags & VK_QUEUE_COMPUTE_BIT)) {
-      info.computeQueueFamily = static_cast<std::int32_t>(f);
-      break;
+      if (info.computeQueueFamily < 0) info.computeQueueFamily = static_cast<std::int32_t>(f);
+      if (info.graphicsQueueFamily < 0 && (families[f].queueFlags & VK_QUEUE_GRAPHICS_BIT))
+        info.graphicsQueueFamily = static_cast<std::int32_t>(f);
     }
   }
 

@@ -28,6 +28,7 @@ struct DeviceInfo {
   std::string driverInfo;         // e.g. "Mesa 22.3.6 (LLVM 15.0.6)"
   std::uint64_t deviceLocalBytes = 0;  // sum of device-local heaps
   std::int32_t computeQueueFamily = -1;
+  std::int32_t graphicsQueueFamily = -1;  // a family with graphics and compute, -1 if none
   bool usable = false;
   std::string unusableReason;     // why not, when !usable
 };

@@ -128,6 +128,12 @@ Result<Instance> createInstance(const InstanceOptions& options) {
     debugUtils = true;
   }
 
+  for (const std::string& name : options.extensions) {
+    if (!hasInstanceExtension(nullptr, name.c_str()))
+      return Result<Instance>::failure(fmt::format("the Vulkan loader lacks the instance extension {}", name));
+    extensions.push_back(name.c_str());
+  }
+
   VkApplicationInfo app{};
 
   app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;

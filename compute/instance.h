@@ -31,6 +31,8 @@ struct InstanceOptions {
   bool validation = false;     // enable VK_LAYER_KHRONOS_validation (fails if it is missing)
   MessageLog* log = nullptr;   // receives warnings/errors; must outlive the instance
   const char* applicationName = "btftile";
+  // More instance extensions (e.g. the window-system ones glfwGetRequiredInstanceExtensions names).
+  std::vector<std::string> extensions;
 };
 
 struct Instance {

@@ -33,7 +33,7 @@ btftile_module(synth btftile_util btftile_sh btftile_codec btftile_tiling Boost:
 btftile_module(stability btftile_util btftile_sh btftile_codec btftile_tiling btftile_mesh)
 # Dressing previews: CPU primary rays through Embree 3.
 find_package(embree 3 REQUIRED)
-btftile_module(render btftile_util btftile_mesh btftile_image btftile_tiling embree)
+btftile_module(render btftile_util btftile_mesh btftile_image btftile_light btftile_tiling btftile_synth embree)
 
 get_property(modules GLOBAL PROPERTY BTFTILE_MODULES)
 add_library(btftile_engine INTERFACE)

@@ -16,6 +16,7 @@
 #include <boost/graph/boykov_kolmogorov_max_flow.hpp>
 #pragma GCC diagnostic pop
 
+#include <algorithm>
 #include <cmath>
 
 namespace btf::engine {
@@ -44,7 +45,7 @@ void addEdgePair(Graph& g, std::size_t a, std::size_t b, double forward, double 
 
 }  // namespace
 
-SeamCut cutSeam(const SeamInput& in) {
+SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
   const std::size_t n = static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height);
   const std::size_t values = n * static_cast<std::size_t>(in.dims);
   if (in.width <= 0 || in.height <= 0 || in.dims <= 0) fail("graph cut: window {}×{}×{} must be positive", in.width, in.height, in.dims);
@@ -72,8 +73,16 @@ SeamCut cutSeam(const SeamInput& in) {
   Graph g(n + 2);
   const std::size_t source = n, sink = n + 1;
   double total = 0;
+  const bool extend = emptyCost == EmptyTexelCost::kExtendOld;
+  // ‖A(s) − B(t)‖ for a filled s beside an empty t (kExtendOld), else 0.
+  auto extendedShare = [&](std::size_t s, std::size_t t) {
+    if (!extend || !in.hasOld[s] || in.hasOld[t]) return 0.0;
+    return std::sqrt(weightedSquaredDistance(in.oldValues.data() + s * in.dims, in.newValues.data() + t * in.dims,
+                                             in.weights.data(), in.dims));
+  };
   auto linkNeighbours = [&](std::size_t a, std::size_t b) {
-    const double m = static_cast<double>(cut.difference[a]) + cut.difference[b];
+    const double m =
+        static_cast<double>(cut.difference[a]) + cut.difference[b] + extendedShare(a, b) + extendedShare(b, a);
     total += m;
     addEdgePair(g, a, b, m, m);
   };
@@ -120,8 +129,11 @@ SeamCut cutSeam(const SeamInput& in) {
       const std::size_t i = static_cast<std::size_t>(y) * in.width + x;
       auto mark = [&](std::size_t j) {
         if (cut.takesNew[i] != cut.takesNew[j]) {
-          cut.seamError[i] = cut.difference[i];
-          cut.seamError[j] = cut.difference[j];
+          cut.seamError[i] = std::max(cut.seamError[i], cut.difference[i]);
+          cut.seamError[j] = std::max(cut.seamError[j], cut.difference[j]);
+          // An empty texel carries the extended share of the old side it meets.
+          cut.seamError[i] = std::max(cut.seamError[i], static_cast<float>(extendedShare(j, i)));
+          cut.seamError[j] = std::max(cut.seamError[j], static_cast<float>(extendedShare(i, j)));
         }
       };
       if (x + 1 < in.width) mark(i + 1);

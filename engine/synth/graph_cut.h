@@ -49,10 +49,23 @@ struct SeamCut {
   std::vector<float> difference;
 };
 
+// How an edge (s, t) prices the texel t that has no old content.
+enum class EmptyTexelCost : std::uint8_t {
+  // Kwatra et al.: t contributes 0, M = ‖A(s) − B(s)‖. A cut beside empty
+  // texels then costs half of one through filled overlap, so seams hug the
+  // empty region (in a tile interior: the frame's inner border, whatever the
+  // patch holds there).
+  kZero = 0,
+  // The old content continued into t: M = ‖A(s) − B(s)‖ + ‖A(s) − B(t)‖, the
+  // second term standing in for the missing ‖A(t) − B(t)‖. t's seamError is
+  // then that second term (the share it carries), where the cut passes.
+  kExtendOld,
+};
+
 // Throws btf::Error when sizes disagree or a texel is constrained to keep old
 // content it does not have. A texel with both constraints cannot exist (one
 // enum value each), and a window with no constraint at all keeps everything old
 // at cost 0.
-SeamCut cutSeam(const SeamInput& input);
+SeamCut cutSeam(const SeamInput& input, EmptyTexelCost emptyCost = EmptyTexelCost::kZero);
 
 }  // namespace btf::engine

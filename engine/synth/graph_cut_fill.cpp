@@ -8,7 +8,9 @@
 // cut are the seam errors of graph_cut.h (0 inside the patch; a new texel
 // beside fixed content takes the fixed side's share of that seam), old texels
 // keeping the larger of their old and new seam error; the patch is applied
-// only when that sum is below the current sum over the same texels.
+// only when that sum is below the current sum over the same texels. With
+// cutCandidates > 1, several patches are cut per step and the one with the
+// largest decrease (while filling: the least seam error) is the proposal.
 #include "engine/synth/graph_cut_fill.h"
 
 #include "engine/synth/error_map_backend.h"
@@ -21,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <utility>
 
 namespace btf::engine {
@@ -134,6 +137,51 @@ SourcedCandidate chooseAmong(const std::vector<ErrorMap>& maps, const std::vecto
   return {};
 }
 
+// The `count` − 1 lowest-error open offsets over all maps besides those in
+// `out` (which holds the random pick), each at least `spacing` texels
+// (Chebyshev, same entry) from every offset already in `out`: distinct
+// patches, not the best one shifted by a texel. Ties by entry, then index.
+void appendBestCandidates(const std::vector<ErrorMap>& maps, const std::vector<std::vector<std::uint8_t>>& blocked,
+                          int count, int spacing, std::vector<SourcedCandidate>& out) {
+  if (count <= 1) return;
+  struct Ranked {
+    double error;
+    int entry, index;
+  };
+  std::vector<Ranked> ranked;
+  for (std::size_t m = 0; m < maps.size(); ++m)
+    for (std::size_t i = 0; i < maps[m].error.size(); ++i)
+      if (!blocked[m][i]) ranked.push_back({maps[m].error[i], static_cast<int>(m), static_cast<int>(i)});
+  std::sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
+    return std::tie(a.error, a.entry, a.index) < std::tie(b.error, b.entry, b.index);
+  });
+  for (const Ranked& r : ranked) {
+    if (static_cast<int>(out.size()) >= count) break;
+    const ErrorMap& map = maps[static_cast<std::size_t>(r.entry)];
+    const int x = r.index % map.width, y = r.index / map.width;
+    bool near = false;
+    for (const SourcedCandidate& c : out)
+      near = near || (c.entry == r.entry && std::abs(c.candidate.x - x) < spacing && std::abs(c.candidate.y - y) < spacing);
+    if (!near) out.push_back({r.entry, {x, y, r.error}});
+  }
+}
+
+// One candidate patch cut against the window.
+struct Proposal {
+  SourcedCandidate sourced;
+  SeamCut cut;
+  std::vector<std::uint8_t> affected;  // window texels whose error changes
+  std::vector<double> after;           // their errors after the cut
+  std::vector<float> newValues;        // the patch (kept for the best proposal)
+  double before = 0, proposed = 0;     // Σ errors of the affected texels
+  // Lowers the errors more (by less seam error where they were empty).
+  bool better(const Proposal& other) const {
+    const bool fills = !std::isfinite(before), otherFills = !std::isfinite(other.before);
+    if (fills != otherFills) return fills;
+    return fills ? proposed < other.proposed : proposed - before < other.proposed - other.before;
+  }
+};
+
 }  // namespace
 
 PatchSources::PatchSources(const Exemplar& exemplar, int searchRank) {
@@ -195,15 +243,22 @@ FillResult graphCutFill(const PatchSources& sources, Canvas& canvas, std::span<c
          sources.minWidth(), sources.minHeight(), width, height);
   if (options.maxIterations < 0 || options.maxRefineIterations < 0 || options.maxAttempts < 1 || options.tolerance < 0)
     fail("graph-cut fill: maxIterations ≥ 0, maxRefineIterations ≥ 0, maxAttempts ≥ 1 and tolerance ≥ 0 are required");
+  if (!options.initialError.empty() && options.initialError.size() != region.size())
+    fail("graph-cut fill: {} initial errors for a {}×{} canvas", options.initialError.size(), width, height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      if (region[canvas.index(x, y)])
+      const std::uint8_t mask = region[canvas.index(x, y)];
+      if (mask > 2) fail("graph-cut fill: region mask value {} at ({}, {}) is not 0, 1 or 2", mask, x, y);
+      if (mask == 1)
         canvas.clear(x, y);
       else if (!canvas.filled(x, y))
-        fail("graph-cut fill: texel ({}, {}) is outside the region but has no content", x, y);
+        fail("graph-cut fill: texel ({}, {}) is {} but has no content", x, y, mask ? "replaceable" : "outside the region");
     }
 
   if (options.coreRadius < 0) fail("graph-cut fill: coreRadius {} must be ≥ 0", options.coreRadius);
+  if (options.cutCandidates < 1 || options.refineCutCandidates < 1 || options.cutCandidateSpacing < 1)
+    fail("graph-cut fill: cutCandidates {}, refineCutCandidates {} and cutCandidateSpacing {} must be ≥ 1",
+         options.cutCandidates, options.refineCutCandidates, options.cutCandidateSpacing);
   if (options.avoidRadius < 0) fail("graph-cut fill: avoidRadius {} must be ≥ 0", options.avoidRadius);
   const int coreRadius = options.coreRadius;
   const std::size_t texels = static_cast<std::size_t>(width) * height;
@@ -211,7 +266,10 @@ FillResult graphCutFill(const PatchSources& sources, Canvas& canvas, std::span<c
   std::vector<double>& error = result.texelError;
   error.assign(texels, 0.0);
   for (std::size_t i = 0; i < texels; ++i)
-    if (region[i]) error[i] = kEmpty;
+    if (region[i] == 1)
+      error[i] = kEmpty;
+    else if (region[i] == 2 && !options.initialError.empty())
+      error[i] = options.initialError[i];
   std::vector<int> attempts(texels, 0);
   FillStats& stats = result.stats;
 
@@ -220,8 +278,6 @@ FillResult graphCutFill(const PatchSources& sources, Canvas& canvas, std::span<c
   std::vector<std::uint8_t> hasOld;
   std::vector<SeamConstraint> constraints;
   std::vector<double> keepOldCost;
-  std::vector<double> after;
-  std::vector<std::uint8_t> affected;
 
   std::vector<ErrorMap> errorMaps(static_cast<std::size_t>(sources.count()));
   std::vector<std::vector<std::uint8_t>> blocked;
@@ -242,23 +298,17 @@ FillResult graphCutFill(const PatchSources& sources, Canvas& canvas, std::span<c
     hasOld.resize(windowTexels);
     constraints.resize(windowTexels);
     keepOldCost.resize(windowTexels);
-    after.resize(windowTexels);
-    affected.resize(windowTexels);
     const PatchWindow window{windowOrigin(target.x, pw, width, target.refine, mixSeed(random, 1)),
                              windowOrigin(target.y, ph, height, target.refine, mixSeed(random, 2)), pw, ph};
     for (int e = 0; e < sources.count(); ++e)
       errorMaps[static_cast<std::size_t>(e)] = maps.errorMap(sources.space(e), canvas, window);
     blockAvoided(errorMaps, options.avoid, options.avoidRadius, blocked);
-    const SourcedCandidate sourced = chooseAmong(errorMaps, blocked, options.tolerance, mixSeed(random, 3));
-    const Candidate& chosen = sourced.candidate;
-    const Exemplar& exemplar = sources.exemplar(sourced.entry);
-
+    // The window's old content and constraints do not depend on the patch.
     for (int j = 0; j < ph; ++j)
       for (int i = 0; i < pw; ++i) {
         const int cx = window.x + i, cy = window.y + j;
         const std::size_t w = static_cast<std::size_t>(j) * pw + i, c = canvas.index(cx, cy);
         std::copy_n(canvas.texel(cx, cy), dims, oldValues.data() + w * dims);
-        std::copy_n(exemplar.texel(chosen.x + i, chosen.y + j), dims, newValues.data() + w * dims);
         hasOld[w] = canvas.filled(cx, cy) ? 1 : 0;
         keepOldCost[w] = target.refine && region[c] ? error[c] : 0.0;
         SeamConstraint constraint = SeamConstraint::kFree;
@@ -278,60 +328,86 @@ FillResult graphCutFill(const PatchSources& sources, Canvas& canvas, std::span<c
         constraints[w] = constraint;
       }
 
-    const SeamCut cut = cutSeam({pw, ph, dims, oldValues, hasOld, newValues, exemplar.weights(), constraints,
-                                 target.refine ? std::span<const double>(keepOldCost) : std::span<const double>()});
-
-    // Affected texels and their errors after the cut.
-    // A new texel cut against fixed content (a frame, corner samples) has no
-    // old content of its own, so the seam's cost M sits on the fixed side;
-    // the new texel carries it instead, or refinement would never see seams
-    // against the fixed content.
-    auto fixedSeamShare = [&](int i, int j) {
-      double share = 0;
-      auto take = [&](int ni, int nj) {
-        if (ni < 0 || nj < 0 || ni >= pw || nj >= ph) return;
-        const std::size_t n = static_cast<std::size_t>(nj) * pw + ni;
-        if (!cut.takesNew[n] && !region[canvas.index(window.x + ni, window.y + nj)])
-          share = std::max(share, static_cast<double>(cut.seamError[n]));
+    // The Kwatra-style random pick, then (cutCandidates > 1) the next best
+    // distinct offsets; each is cut, and the one that lowers the errors most
+    // (fills with the least seam error) is the proposal.
+    std::vector<SourcedCandidate> candidates = {
+        chooseAmong(errorMaps, blocked, options.tolerance, mixSeed(random, 3))};
+    appendBestCandidates(errorMaps, blocked, target.refine ? options.refineCutCandidates : options.cutCandidates,
+                         options.cutCandidateSpacing, candidates);
+    Proposal best, trial;
+    for (const SourcedCandidate& sourced : candidates) {
+      const Exemplar& exemplar = sources.exemplar(sourced.entry);
+      for (int j = 0; j < ph; ++j)
+        for (int i = 0; i < pw; ++i)
+          std::copy_n(exemplar.texel(sourced.candidate.x + i, sourced.candidate.y + j), dims,
+                      newValues.data() + (static_cast<std::size_t>(j) * pw + i) * dims);
+      trial.sourced = sourced;
+      trial.cut = cutSeam({pw, ph, dims, oldValues, hasOld, newValues, exemplar.weights(), constraints,
+                           target.refine ? std::span<const double>(keepOldCost) : std::span<const double>()},
+                          options.emptyCost);
+      const SeamCut& cut = trial.cut;
+      // Affected texels and their errors after the cut.
+      // A new texel cut against fixed content (a frame, corner samples) has no
+      // old content of its own, so the seam's cost M sits on the fixed side;
+      // the new texel carries it instead, or refinement would never see seams
+      // against the fixed content.
+      auto fixedSeamShare = [&](int i, int j) {
+        double share = 0;
+        auto take = [&](int ni, int nj) {
+          if (ni < 0 || nj < 0 || ni >= pw || nj >= ph) return;
+          const std::size_t n = static_cast<std::size_t>(nj) * pw + ni;
+          if (!cut.takesNew[n] && !region[canvas.index(window.x + ni, window.y + nj)])
+            share = std::max(share, static_cast<double>(cut.seamError[n]));
+        };
+        take(i - 1, j);
+        take(i + 1, j);
+        take(i, j - 1);
+        take(i, j + 1);
+        return share;
       };
-      take(i - 1, j);
-      take(i + 1, j);
-      take(i, j - 1);
-      take(i, j + 1);
-      return share;
-    };
-    double before = 0, proposed = 0;
-    for (int j = 0; j < ph; ++j)
-      for (int i = 0; i < pw; ++i) {
-        const std::size_t w = static_cast<std::size_t>(j) * pw + i;
-        const bool isNew = cut.takesNew[w] != 0;
-        const bool onSeam = (i > 0 && cut.takesNew[w - 1] != cut.takesNew[w]) ||
-                            (i + 1 < pw && cut.takesNew[w + 1] != cut.takesNew[w]) ||
-                            (j > 0 && cut.takesNew[w - pw] != cut.takesNew[w]) ||
-                            (j + 1 < ph && cut.takesNew[w + pw] != cut.takesNew[w]);
-        const std::size_t c = canvas.index(window.x + i, window.y + j);
-        affected[w] = (isNew || onSeam) && region[c] ? 1 : 0;
-        if (!affected[w]) continue;
-        after[w] = isNew ? std::max(static_cast<double>(cut.seamError[w]), fixedSeamShare(i, j))
-                         : std::max(error[c], static_cast<double>(cut.seamError[w]));
-        before += error[c];
-        proposed += after[w];
+      trial.before = trial.proposed = 0;
+      trial.affected.assign(windowTexels, 0);
+      trial.after.assign(windowTexels, 0.0);
+      for (int j = 0; j < ph; ++j)
+        for (int i = 0; i < pw; ++i) {
+          const std::size_t w = static_cast<std::size_t>(j) * pw + i;
+          const bool isNew = cut.takesNew[w] != 0;
+          const bool onSeam = (i > 0 && cut.takesNew[w - 1] != cut.takesNew[w]) ||
+                              (i + 1 < pw && cut.takesNew[w + 1] != cut.takesNew[w]) ||
+                              (j > 0 && cut.takesNew[w - pw] != cut.takesNew[w]) ||
+                              (j + 1 < ph && cut.takesNew[w + pw] != cut.takesNew[w]);
+          const std::size_t c = canvas.index(window.x + i, window.y + j);
+          trial.affected[w] = (isNew || onSeam) && region[c] ? 1 : 0;
+          if (!trial.affected[w]) continue;
+          trial.after[w] = isNew ? std::max(static_cast<double>(cut.seamError[w]), fixedSeamShare(i, j))
+                                 : std::max(error[c], static_cast<double>(cut.seamError[w]));
+          trial.before += error[c];
+          trial.proposed += trial.after[w];
+        }
+      if (best.cut.takesNew.empty() || trial.better(best)) {
+        std::swap(best, trial);
+        std::swap(best.newValues, newValues);  // the patch goes with its proposal
+        newValues.resize(windowTexels * dims);
       }
-    if (!(proposed < before)) {
+    }
+    if (!(best.proposed < best.before)) {
       ++stats.patchesRejected;
       ++attempts[canvas.index(target.x, target.y)];
       continue;
     }
     ++stats.patchesApplied;
-    result.placements.push_back({sourced.entry, chosen.x, chosen.y});
+    const Candidate& chosen = best.sourced.candidate;
+    result.placements.push_back({best.sourced.entry, chosen.x, chosen.y});
     for (int j = 0; j < ph; ++j)
       for (int i = 0; i < pw; ++i) {
         const std::size_t w = static_cast<std::size_t>(j) * pw + i;
-        if (!affected[w]) continue;
+        if (!best.affected[w]) continue;
         const int cx = window.x + i, cy = window.y + j;
-        if (cut.takesNew[w])
-          canvas.set(cx, cy, newValues.data() + w * dims, sources.source(sourced.entry, chosen.x + i, chosen.y + j));
-        error[canvas.index(cx, cy)] = after[w];
+        if (best.cut.takesNew[w])
+          canvas.set(cx, cy, best.newValues.data() + w * dims,
+                     sources.source(best.sourced.entry, chosen.x + i, chosen.y + j));
+        error[canvas.index(cx, cy)] = best.after[w];
       }
   }
 

@@ -7,9 +7,14 @@
 // affects. Once the region is full, patches are re-placed over the worst
 // texels until the errors fall below the thresholds or the iteration cap.
 //
+// Each step may cut several candidate patches (the random pick and the next
+// best offsets) and keep the one that lowers the errors most; texels of the
+// region may be replaceable overlap rather than empty (mask value 2).
+//
 // Errors are in units of the weighted norm ‖A − B‖ = √(Σ_i w_i (A_i − B_i)²)
 // of the full coefficient vectors (the seam cost M of graph_cut.h).
 #include "engine/synth/exemplar.h"
+#include "engine/synth/graph_cut.h"
 #include "engine/synth/patch_search.h"
 
 #include <cstdint>
@@ -59,6 +64,20 @@ struct FillOptions {
   // not all copy the same exemplar block.
   std::vector<PatchPlacement> avoid;
   int avoidRadius = 0;
+  // Canvas-sized similarity errors that replaceable region texels (mask value
+  // 2, see graphCutFill) start with, e.g. the seam errors of a frame; empty =
+  // 0 for all of them. Ignored elsewhere.
+  std::vector<double> initialError;
+  // How cuts price texels without content (graph_cut.h).
+  EmptyTexelCost emptyCost = EmptyTexelCost::kZero;
+  // Patches cut per iteration: the random pick above plus the next best
+  // offsets of the error maps, at least cutCandidateSpacing texels apart; the
+  // cut that lowers the errors most (while filling: the least seam error) is
+  // applied. 1 = the random pick alone. A cut costs far less than the error
+  // maps, so a few more are cheap.
+  int cutCandidates = 1;
+  int refineCutCandidates = 1;  // the same once the region is full
+  int cutCandidateSpacing = 2;
 };
 
 struct FillStats {
@@ -113,11 +132,14 @@ private:
   std::deque<Entry> entries_;  // SearchSpace holds a pointer to its exemplar: never relocated
 };
 
-// Fills the texels of `region` (canvas-sized mask, 1 = fill) in `canvas`.
-// Preconditions: every texel outside the region is filled (it is fixed content
-// and never changed); region texels are cleared first. Canvas dims equal the
-// exemplar's. Same inputs and seed give byte-identical canvas and errors.
-// Throws btf::Error on bad sizes or options.
+// Fills the texels of `region` (canvas-sized mask) in `canvas`: 0 = fixed
+// content, never changed; 1 = fill (cleared first, error +∞); 2 = replaceable
+// (its current content stays, with error options.initialError, unless a cut
+// gives it a patch's texel: an overlap where a seam may wander instead of
+// running along the border of the fixed content). Preconditions: every texel
+// of mask 0 or 2 is filled. Canvas dims equal the exemplar's. Same inputs and
+// seed give byte-identical canvas and errors. Throws btf::Error on bad sizes,
+// mask values or options.
 FillResult graphCutFill(const Exemplar& exemplar, Canvas& canvas, std::span<const std::uint8_t> region,
                         const FillOptions& options);
 

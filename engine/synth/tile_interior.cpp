@@ -7,19 +7,35 @@
 
 namespace btf::engine {
 
-InteriorResult synthesizeInterior(const RotatedExemplars& exemplars, const PatchSources& sources,
-                                  const TileGeometry& geometry, const TileFrame& frame, const FillOptions& fill,
-                                  ErrorMapBackend* backend) {
+std::vector<std::uint8_t> interiorRegion(const TileGeometry& geometry, const TileFrame& frame, int overlap) {
   geometry.validate();
-  const int w = geometry.tileSize;
+  const int w = geometry.tileSize, n = geometry.half();
   const std::size_t texels = static_cast<std::size_t>(w) * w;
   if (frame.texels.size() != texels || frame.onFrame.size() != texels)
     fail("interior synthesis: frame has {} texels, a {}×{} tile needs {}", frame.texels.size(), w, w, texels);
-  Canvas canvas = frameCanvas(exemplars, geometry, frame);
+  if (overlap < 0 || overlap >= n)
+    fail("interior synthesis: frame overlap {} must be in [0, {}) (the outermost row of each side stays fixed)",
+         overlap, n);
   std::vector<std::uint8_t> region(texels);
-  for (std::size_t i = 0; i < texels; ++i) region[i] = frame.onFrame[i] ? 0 : 1;
+  for (int y = 0; y < w; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const int border = std::min({x, y, w - 1 - x, w - 1 - y});  // rows from the nearest tile edge
+      region[i] = !frame.onFrame[i] ? 1 : border >= n - overlap ? 2 : 0;
+    }
+  return region;
+}
+
+InteriorResult synthesizeInterior(const RotatedExemplars& exemplars, const PatchSources& sources,
+                                  const TileGeometry& geometry, const TileFrame& frame, const FillOptions& fill,
+                                  int overlap, ErrorMapBackend* backend) {
+  const std::vector<std::uint8_t> region = interiorRegion(geometry, frame, overlap);
+  const int w = geometry.tileSize;
+  const std::size_t texels = region.size();
+  Canvas canvas = frameCanvas(exemplars, geometry, frame);
 
   FillOptions options = fill;
+  options.initialError.assign(frame.seamError.begin(), frame.seamError.end());
   options.patchWidth = std::min(options.patchWidth, w);
   options.patchHeight = std::min(options.patchHeight, w);
   options.refinePatchWidth = std::min(options.refinePatchWidth, w);

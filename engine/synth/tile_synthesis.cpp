@@ -26,6 +26,10 @@ namespace {
 // Salts of the random streams, one per step.
 constexpr std::uint64_t kCornerSalt = 1, kEdgeSalt = 2, kInteriorSalt = 3, kDiamondSalt = 4;
 
+// Minimum distance (texels, Chebyshev) between the offsets an interior fill
+// step cuts, so that they are different patches, not one shifted by a texel.
+constexpr int kCutCandidateSpacing = 4;
+
 std::vector<int> turnList(int patchTurns) {
   if (patchTurns == 1) return {0};
   if (patchTurns == 2) return {0, 2};
@@ -86,6 +90,9 @@ void fourStep(const RotatedExemplars& exemplars, const TileSynthesisOptions& o, 
   edgeProgress.advance();
   EdgeSynthesisOptions edgeOptions;
   edgeOptions.fill = fillOptions(o, scale, (w - h) * h, o.patchSize, h, mixSeed(o.seed, kEdgeSalt));
+  edgeOptions.fill.emptyCost = o.emptyTexelCost;
+  edgeOptions.fill.cutCandidates = o.edgeCutCandidates;
+  edgeOptions.fill.cutCandidateSpacing = kCutCandidateSpacing;
   std::vector<EdgeStrip> strips;
   for (int c = 0; c < o.colours; ++c) {
     // One strip at a time for progress; the seed of colour c is mixed in here.
@@ -113,14 +120,19 @@ void fourStep(const RotatedExemplars& exemplars, const TileSynthesisOptions& o, 
   const int interior = (w - h) * (w - h);
   const int avoidRadius = o.interiorAvoidRadius >= 0 ? o.interiorAvoidRadius
                                                      : autoAvoidRadius(sources, std::min(o.patchSize, w), h, count);
+  const int overlap = o.resolvedFrameOverlap();
   std::vector<PatchPlacement> used;  // the first interior patch of every earlier tile
   for (int id = 0; id < count; ++id) {
     FillOptions fill = fillOptions(o, scale, interior, o.patchSize, o.patchSize,
                                    mixSeed(mixSeed(o.seed, kInteriorSalt), static_cast<std::uint64_t>(id)));
     fill.refinePatchWidth = fill.refinePatchHeight = o.refinePatchSize;
     fill.avoid = used;
+    fill.emptyCost = o.emptyTexelCost;
+    fill.cutCandidates = o.interiorCutCandidates;
+    fill.cutCandidateSpacing = kCutCandidateSpacing;
     fill.avoidRadius = avoidRadius;
-    InteriorResult r = synthesizeInterior(exemplars, sources, g, frames[static_cast<std::size_t>(id)], fill, backend);
+    InteriorResult r =
+        synthesizeInterior(exemplars, sources, g, frames[static_cast<std::size_t>(id)], fill, overlap, backend);
     if (!r.placements.empty()) used.push_back(r.placements.front());
     SynthesizedTile& tile = result.tiles[static_cast<std::size_t>(id)];
     tile.texels = std::move(r.texels);
@@ -151,6 +163,15 @@ void TileSynthesisOptions::validate() const {
     fail("tile synthesis: patch turns {} must be 1, 2 or 4", patchTurns);
   if (interiorAvoidRadius < -1) fail("tile synthesis: interior avoid radius {} must be ≥ −1", interiorAvoidRadius);
   if (!(tolerance >= 0)) fail("tile synthesis: tolerance {} must be ≥ 0", tolerance);
+  if (interiorCutCandidates < 1 || edgeCutCandidates < 1)
+    fail("tile synthesis: cut candidates (interior {}, edges {}) must be at least 1", interiorCutCandidates,
+         edgeCutCandidates);
+  if (frameOverlap < -1 || frameOverlap >= edgeHeight / 2)
+    fail("tile synthesis: frame overlap {} must be −1 (automatic) or in [0, h/2 = {})", frameOverlap, edgeHeight / 2);
+}
+
+int TileSynthesisOptions::resolvedFrameOverlap() const {
+  return frameOverlap >= 0 ? frameOverlap : std::max(0, edgeHeight / 2 - 1);
 }
 
 double exemplarSeamScale(const Exemplar& exemplar) {

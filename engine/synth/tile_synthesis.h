@@ -6,6 +6,7 @@
 // tile arrangement of any topology (canonical_arrangement.h: Planar16 or
 // Surface96). The result references exemplar texels and their quarter turns
 // (tile_set.h); packing into a file is btftiles_file.h's job.
+#include "engine/synth/graph_cut.h"
 #include "engine/synth/rotated_exemplar.h"
 #include "engine/synth/tile_set.h"
 
@@ -53,10 +54,30 @@ struct TileSynthesisOptions {
   // tiles, at most h/2), 0 = off. Without it, tiles whose frames come from
   // the same strips all copy the same best-matching block.
   int interiorAvoidRadius = -1;
+  // Inner rows of each side's half (of h/2) that the interior's cut may
+  // replace (tile_interior.h); 0 = the paper's fixed frame, −1 = automatic
+  // (h/2 − 1: only the outermost row of each side stays fixed). Must stay
+  // below h/2.
+  int frameOverlap = -1;
+  // Patches cut while filling an interior: the random pick and the next best
+  // offsets of the error maps; the cut with the least seam error is applied
+  // (graph_cut_fill.h cutCandidates; refinement cuts one). 1 = the paper.
+  int interiorCutCandidates = 8;
+  int edgeCutCandidates = 8;  // the same for the strips between corner samples
+  // How every cut prices texels that are still empty (graph_cut.h); with
+  // kZero the interior's seam hugs the empty region.
+  EmptyTexelCost emptyTexelCost = EmptyTexelCost::kExtendOld;
+  // Measured with these three defaults (bench synth --bands 5 --quick, 128²
+  // exemplars, Planar16; seam ratio four-step / diamond): wrinkles 1.047 /
+  // 1.127, holes 1.152 / 1.248, reactdiffuse 1.854 / 2.605, floortile 1.009 /
+  // 1.019, specular 0.989 / 1.016. With overlap 0, kZero and one cut (the
+  // paper's steps): 1.095, 1.391, 2.602, 1.031, 0.983.
   bool quiet = false;
 
   // Throws btf::Error naming the first bad option (h even, h < w, method, ...).
   void validate() const;
+  // frameOverlap with −1 resolved.
+  int resolvedFrameOverlap() const;
 };
 
 // Mean weighted norm ‖x(p) − x(q)‖ (exemplar.h metric) over all horizontal

@@ -4,12 +4,20 @@
 // with a constant offset have seams far above the exemplar's own contrast.
 #include "engine/synth/btfel_table.h"
 #include "engine/synth/seam_metrics.h"
+#include "engine/codec/shbtf.h"
+#include "engine/synth/tile_frame.h"
+#include "engine/synth/tile_synthesis.h"
 #include "engine/util/error.h"
 #include "synth_test_data.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
 
 namespace btf::engine {
 namespace {
@@ -166,6 +174,146 @@ TEST(SeamMetrics, RejectsInconsistentSets) {
   outside.tiles[3].texels[5].x = 16;
   EXPECT_THROW(measureSeams(outside, exemplars), btf::Error);
   EXPECT_THROW(cropTileSet(exemplars, TileSet::Planar16, 2, 17, 2, 1), btf::Error);
+}
+
+
+// ---- Diagnosis of what sets the seam ratio, run by hand ----
+//   BTFTILE_SYNTH_SHBTF=x.shbtf test_synth --gtest_also_run_disabled_tests --gtest_filter='*SeamDiagnosis*'
+// Classifies every adjacent texel pair of the planar 64×64 tiling (the one
+// measureSeams uses) by where it lies in its tile and whether its two sources
+// are exemplar neighbours ("natural": the pair IS an exemplar pair) or not (a
+// cut seam), and prints the share of each class among the pairs above the
+// exemplar's p99 and above the tiling's p99.
+enum PairClass { kEdgeClass, kCornerClass, kBandClass, kFrameInteriorClass, kInteriorClass, kClassCount };
+constexpr const char* kClassNames[kClassCount] = {"tile edge", "corner square", "frame band", "frame|interior",
+                                                  "interior"};
+
+struct DiagnosedPair {
+  double distance = 0;
+  std::int64_t count = 0;
+  PairClass cls = kInteriorClass;
+  bool natural = false;
+};
+
+// Whether source b sits one step (dx, dy) from source a in the same turned exemplar.
+bool naturalPair(TexelSource a, TexelSource b, int dx, int dy, int ew, int eh) {
+  if (a.quarterTurns != b.quarterTurns) return false;
+  const auto pa = rotatedCoordinates(a.quarterTurns, ew, eh, a.x, a.y);
+  const auto pb = rotatedCoordinates(b.quarterTurns, ew, eh, b.x, b.y);
+  return pb[0] - pa[0] == dx && pb[1] - pa[1] == dy;
+}
+
+void diagnose(const SynthesizedTileSet& tiles, const RotatedExemplars& ex, const char* label) {
+  const int w = tiles.tileSize, grid = 64;
+  const TileGeometry g{w, tiles.edgeHeight};
+  const Exemplar& e = ex.original();
+  const int ew = e.width(), eh = e.height();
+  const CellLayout layout = gridLayout(grid, grid);
+  const WangTiling tiling = assignWangTiles(layout, {TileSet::Planar16, tiles.colours, 1});
+  std::map<int, std::int64_t> tileCounts;
+  std::map<std::array<int, 3>, std::int64_t> edgeCounts;  // tile a, tile b, 0 = b east of a, 1 = b north
+  for (int j = 0; j < grid; ++j)
+    for (int i = 0; i < grid; ++i) {
+      const CellTile& c = tiling.cellTiles[static_cast<std::size_t>(j * grid + i)];
+      ASSERT_EQ(c.rotation, 0);
+      ++tileCounts[c.tileId];
+      if (i + 1 < grid) ++edgeCounts[{c.tileId, tiling.cellTiles[static_cast<std::size_t>(j * grid + i + 1)].tileId, 0}];
+      if (j + 1 < grid) ++edgeCounts[{c.tileId, tiling.cellTiles[static_cast<std::size_t>((j + 1) * grid + i)].tileId, 1}];
+    }
+  auto src = [&](int tile, int x, int y) { return tiles.tiles[static_cast<std::size_t>(tile)].texels[static_cast<std::size_t>(y * w + x)]; };
+  auto sidesOf = [&](int x, int y) {
+    int k = 0;
+    for (int side = 0; side < kTileSides; ++side) k += storedTexelOnSide(g, side, x, y).inside ? 1 : 0;
+    return k;
+  };
+  std::vector<DiagnosedPair> pairs;
+  auto add = [&](TexelSource a, TexelSource b, int dx, int dy, std::int64_t count, PairClass cls) {
+    pairs.push_back({e.distance(sourceValue(ex, a), sourceValue(ex, b)), count, cls, naturalPair(a, b, dx, dy, ew, eh)});
+  };
+  for (const auto& [tile, count] : tileCounts)
+    for (int y = 0; y < w; ++y)
+      for (int x = 0; x < w; ++x)
+        for (const auto [dx, dy] : {std::array<int, 2>{1, 0}, std::array<int, 2>{0, 1}}) {
+          if (x + dx >= w || y + dy >= w) continue;
+          const int sa = sidesOf(x, y), sb = sidesOf(x + dx, y + dy);
+          const PairClass cls = sa > 0 && sb > 0 ? (sa > 1 || sb > 1 ? kCornerClass : kBandClass)
+                                : sa > 0 || sb > 0 ? kFrameInteriorClass : kInteriorClass;
+          add(src(tile, x, y), src(tile, x + dx, y + dy), dx, dy, count, cls);
+        }
+  for (const auto& [key, count] : edgeCounts)
+    for (int k = 0; k < w; ++k) {
+      if (key[2] == 0) add(src(key[0], w - 1, k), src(key[1], 0, k), 1, 0, count, kEdgeClass);
+      else add(src(key[0], k, w - 1), src(key[1], k, 0), 0, 1, count, kEdgeClass);
+    }
+  std::sort(pairs.begin(), pairs.end(), [](const DiagnosedPair& a, const DiagnosedPair& b) { return a.distance < b.distance; });
+  std::int64_t total = 0;
+  for (const auto& p : pairs) total += p.count;
+  double p99 = 0;
+  std::int64_t seen = 0;
+  for (const auto& p : pairs) {
+    seen += p.count;
+    if (seen >= static_cast<std::int64_t>(std::ceil(0.99 * static_cast<double>(total)))) {
+      p99 = p.distance;
+      break;
+    }
+  }
+  const ExemplarPairStatistics exStats = exemplarPairStatistics(e);
+  // p99 of the natural pairs alone: what the tiles' content would score without any seam.
+  // (The tiling is measured on the same dequantized coefficients as the
+  // exemplar: tiles reference exemplar texels, seam_metrics.cpp.)
+  std::int64_t naturalTotal = 0;
+  for (const auto& p : pairs)
+    if (p.natural) naturalTotal += p.count;
+  double naturalP99 = 0;
+  seen = 0;
+  for (const auto& p : pairs)
+    if (p.natural && (seen += p.count) >= static_cast<std::int64_t>(std::ceil(0.99 * static_cast<double>(naturalTotal)))) {
+      naturalP99 = p.distance;
+      break;
+    }
+  std::printf("%s: exemplar p99 %.4g mean %.4g | tiling p99 %.4g (ratio %.3f) | natural-only p99 ratio %.3f | natural share %.3f\n",
+              label, exStats.p99, exStats.mean, p99, p99 / exStats.p99, naturalP99 / exStats.p99,
+              static_cast<double>(naturalTotal) / static_cast<double>(total));
+  for (const double threshold : {exStats.p99, p99, 2 * exStats.p99}) {
+    std::array<std::array<std::int64_t, 2>, kClassCount> above{};
+    std::array<std::array<std::int64_t, 2>, kClassCount> all{};
+    std::int64_t aboveTotal = 0;
+    for (const auto& p : pairs) {
+      all[p.cls][p.natural] += p.count;
+      if (p.distance <= threshold) continue;
+      above[p.cls][p.natural] += p.count;
+      aboveTotal += p.count;
+    }
+    std::printf("  above %.4g (%.2f%% of pairs):\n", threshold, 100.0 * static_cast<double>(aboveTotal) / static_cast<double>(total));
+    for (int c = 0; c < kClassCount; ++c)
+      std::printf("    %-15s seam %6.2f%% natural %6.2f%%  | class share of pairs %6.2f%%, seam frac %.3f, P(above|seam) %.4f P(above|nat) %.4f\n",
+                  kClassNames[c], 100.0 * static_cast<double>(above[c][0]) / static_cast<double>(std::max<std::int64_t>(1, aboveTotal)),
+                  100.0 * static_cast<double>(above[c][1]) / static_cast<double>(std::max<std::int64_t>(1, aboveTotal)),
+                  100.0 * static_cast<double>(all[c][0] + all[c][1]) / static_cast<double>(total),
+                  static_cast<double>(all[c][0]) / static_cast<double>(std::max<std::int64_t>(1, all[c][0] + all[c][1])),
+                  static_cast<double>(above[c][0]) / static_cast<double>(std::max<std::int64_t>(1, all[c][0])),
+                  static_cast<double>(above[c][1]) / static_cast<double>(std::max<std::int64_t>(1, all[c][1])));
+  }
+}
+
+TEST(SeamMetrics, DISABLED_SeamDiagnosis) {
+  const char* path = std::getenv("BTFTILE_SYNTH_SHBTF");
+  ASSERT_NE(path, nullptr) << "set BTFTILE_SYNTH_SHBTF";
+  const ShBtf shbtf = loadShBtf(path);
+  const RotatedExemplars ex(Exemplar::fromShBtf(shbtf), shbtf.shape().lightBands, shbtf.shape().viewBands);
+  const char* only = std::getenv("BTFTILE_SYNTH_METHOD");
+  for (const char* method : {"four-step", "diamond"}) {
+    if (only && std::string(only) != method) continue;
+    TileSynthesisOptions o;
+    o.set = TileSet::Planar16;
+    o.method = method;
+    o.quiet = true;
+    const SynthesizedTileSet tiles = synthesizeTiles(ex, o);
+    const SeamMetrics m = measureSeams(tiles, ex);
+    std::printf("%s: measureSeams edge %.3f seam %.3f (%.1f s)\n", method, m.planar.edgeRatio, m.planar.seamRatio,
+                tiles.times.total());
+    diagnose(tiles, ex, method);
+  }
 }
 
 }  // namespace

@@ -8,12 +8,15 @@
 #include "engine/codec/shbtf.h"
 #include "engine/synth/corner_sampling.h"
 #include "engine/synth/seam_metrics.h"
+#include "engine/synth/graph_cut.h"
 #include "engine/synth/tile_frame.h"
+#include "engine/synth/tile_interior.h"
 #include "engine/util/error.h"
 #include "synth_test_data.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
@@ -52,6 +55,7 @@ TileSynthesisOptions smallOptions(TileSet set) {
   o.searchRank = 8;
   o.cornerCandidates = 8;
   o.refinePatches = 2;
+  o.interiorCutCandidates = 2;  // exercised, and the tests stay fast
   o.quiet = true;
   return o;
 }
@@ -72,8 +76,9 @@ void expectValidSources(const SynthesizedTileSet& set, int width, int height) {
 // arrangement (tile_frame.h): reading stored-half texel (x, y) of side k back
 // through the inverse turn must give one strip texel, the same for every tile
 // and side that shows it. Corner squares (stored x < h/2 or ≥ w − h/2) are
-// left to the joins; everything else on the frame is checked.
-void expectFramesAreStripHalves(const SynthesizedTileSet& set) {
+// left to the joins, and the inner `overlap` rows to the interior's cut
+// (tile_interior.h); everything else on the frame is checked.
+void expectFramesAreStripHalves(const SynthesizedTileSet& set, int overlap) {
   const TileGeometry g{set.tileSize, set.edgeHeight};
   const int w = g.tileSize, n = g.half();
   std::vector<std::vector<TexelSource>> strips(static_cast<std::size_t>(set.colours),
@@ -82,7 +87,7 @@ void expectFramesAreStripHalves(const SynthesizedTileSet& set) {
     const TileSignature sig = tileSignature(set.set, static_cast<int>(id), set.colours);
     for (int side = 0; side < kTileSides; ++side) {
       const SideSignature s = sig.sides[static_cast<std::size_t>(side)];
-      for (int y = 0; y < n; ++y)
+      for (int y = 0; y < n - overlap; ++y)
         for (int x = n; x < w - n; ++x) {
           const auto [tx, ty] = rotatedCoordinates(side, w, w, x, y);
           ASSERT_TRUE(storedTexelOnSide(g, side, tx, ty).inside);
@@ -95,9 +100,11 @@ void expectFramesAreStripHalves(const SynthesizedTileSet& set) {
         }
     }
   }
-  // Both halves of every strip were seen (Planar16 shows '+' and '−' of each colour too).
+  // Both halves of every strip were seen (Planar16 shows '+' and '−' of each
+  // colour too): the rows t of the fixed part of each half.
   for (const std::vector<TexelSource>& strip : strips)
-    for (int t = 0; t < g.edgeHeight; ++t) ASSERT_FALSE(strip[static_cast<std::size_t>(t) * w + w / 2] == kNoSource);
+    for (int t = overlap; t < g.edgeHeight - overlap; ++t)
+      ASSERT_FALSE(strip[static_cast<std::size_t>(t) * w + w / 2] == kNoSource);
 }
 
 }  // namespace
@@ -129,7 +136,12 @@ TEST(TileSynthesis, Planar16HasValidSourcesFramesAndIsDeterministic) {
   const TileSynthesisOptions o = smallOptions(TileSet::Planar16);
   const SynthesizedTileSet a = synthesizeTiles(ex, o);
   expectValidSources(a, 24, 24);
-  expectFramesAreStripHalves(a);
+  ASSERT_EQ(o.resolvedFrameOverlap(), 1);  // automatic: h/2 − 1
+  expectFramesAreStripHalves(a, 1);
+  // Overlap 0 (the paper's fixed frame): the whole half is the strip's.
+  TileSynthesisOptions fixed = o;
+  fixed.frameOverlap = 0;
+  expectFramesAreStripHalves(synthesizeTiles(ex, fixed), 0);
   EXPECT_EQ(a.method, "four-step");
   EXPECT_EQ(a.lightBands, kBands);
   const SynthesizedTileSet b = synthesizeTiles(ex, o);
@@ -139,11 +151,12 @@ TEST(TileSynthesis, Planar16HasValidSourcesFramesAndIsDeterministic) {
   }
   // Planar sides: S and N carry strips unturned, E and W turned by 3 (half A
   // on side 3, half B turned 2 + 1): the strips come from the unturned exemplar.
+  // The outermost row (fixed at any overlap) is checked.
   for (const SynthesizedTile& tile : a.tiles) {
-    EXPECT_EQ(tile.texels[static_cast<std::size_t>(1) * 16 + 8].quarterTurns, 0);   // south, (8, 1)
-    EXPECT_EQ(tile.texels[static_cast<std::size_t>(14) * 16 + 8].quarterTurns, 0);  // north
-    EXPECT_EQ(tile.texels[static_cast<std::size_t>(8) * 16 + 1].quarterTurns, 3);   // west
-    EXPECT_EQ(tile.texels[static_cast<std::size_t>(8) * 16 + 14].quarterTurns, 3);  // east
+    EXPECT_EQ(tile.texels[static_cast<std::size_t>(0) * 16 + 8].quarterTurns, 0);   // south, (8, 0)
+    EXPECT_EQ(tile.texels[static_cast<std::size_t>(15) * 16 + 8].quarterTurns, 0);  // north
+    EXPECT_EQ(tile.texels[static_cast<std::size_t>(8) * 16 + 0].quarterTurns, 3);   // west
+    EXPECT_EQ(tile.texels[static_cast<std::size_t>(8) * 16 + 15].quarterTurns, 3);  // east
   }
   // A different seed gives a different set.
   TileSynthesisOptions other = o;
@@ -159,6 +172,9 @@ TEST(TileSynthesis, InteriorsDifferBetweenTiles) {
   const RotatedExemplars ex(smoothExemplar(24, 3), kBands, kBands);
   auto distinctCentres = [&](int radius) {
     TileSynthesisOptions o = smallOptions(TileSet::Planar16);
+    // One cut per fill step: the random pick alone, where avoidance matters
+    // most (with 2, the least-error cut wins: measured 9 centres either way).
+    o.interiorCutCandidates = 1;
     o.interiorAvoidRadius = radius;
     const SynthesizedTileSet s = synthesizeTiles(ex, o);
     std::set<std::tuple<int, int, int>> centres;
@@ -183,7 +199,7 @@ TEST(TileSynthesis, Surface96FramesFollowTheArrangementWithTurnedPatches) {
   o.patchTurns = 2;  // turned patches too (4 works the same, at twice the search cost)
   const SynthesizedTileSet s = synthesizeTiles(ex, o);
   expectValidSources(s, 24, 24);
-  expectFramesAreStripHalves(s);
+  expectFramesAreStripHalves(s, o.resolvedFrameOverlap());
   EXPECT_GT(s.times.total(), 0.0);
   // Planar16 ids are a prefix of Surface96: those tiles carry the same signature.
   EXPECT_EQ(tileSignature(TileSet::Surface96, 5), tileSignature(TileSet::Planar16, 5));
@@ -244,6 +260,58 @@ TEST(TileSynthesis, DiamondBaselineKeepsEdgesAndIsDeterministic) {
   }
 }
 
+// The interior's cut prices empty texels by the old content continued into
+// them (graph_cut.h kExtendOld), else seams hug the empty region. One row,
+// one coefficient: texel 0 fixed, 3 empty.
+//   old  0    0    3    -        Kwatra: |A−B| = 9 0.2 2.5 0, the edge 2|3
+//   new  9    0.2  0.5  1        costs 2.5 + 0 < 1|2 (0.2 + 2.5): keep 0..2,
+// leaving the visible pair (3, 1). Extended, 2|3 costs 2.5 + |3 − 1| = 4.5,
+// so the cut moves to 1|2 and the visible pair is (0, 0.5).
+TEST(TileSynthesis, InteriorCutsPriceEmptyTexelsByTheOldContent) {
+  const std::vector<float> oldValues = {0, 0, 3, 0}, newValues = {9, 0.2f, 0.5f, 1}, weights = {1};
+  const std::vector<std::uint8_t> hasOld = {1, 1, 1, 0};
+  const std::vector<SeamConstraint> constraints = {SeamConstraint::kKeepOld, SeamConstraint::kFree,
+                                                   SeamConstraint::kFree, SeamConstraint::kFree};
+  const SeamInput in{4, 1, 1, oldValues, hasOld, newValues, weights, constraints, {}};
+  const SeamCut kwatra = cutSeam(in);
+  EXPECT_EQ(kwatra.takesNew, (std::vector<std::uint8_t>{0, 0, 0, 1}));
+  EXPECT_NEAR(kwatra.cost, 2.5, 1e-6);
+  const SeamCut extended = cutSeam(in, EmptyTexelCost::kExtendOld);
+  EXPECT_EQ(extended.takesNew, (std::vector<std::uint8_t>{0, 0, 1, 1}));
+  EXPECT_NEAR(extended.cost, 2.7, 1e-6);
+  // An empty texel on the cut carries the extended share |A(s) − B(t)|.
+  const std::vector<float> o2 = {3, 0}, n2 = {3, 1};
+  const std::vector<std::uint8_t> h2 = {1, 0};
+  const std::vector<SeamConstraint> c2 = {SeamConstraint::kKeepOld, SeamConstraint::kFree};
+  const SeamCut edge = cutSeam({2, 1, 1, o2, h2, n2, weights, c2, {}}, EmptyTexelCost::kExtendOld);
+  EXPECT_NEAR(edge.cost, 2.0, 1e-6);
+  EXPECT_NEAR(edge.seamError[1], 2.0f, 1e-6);
+  EXPECT_EQ(cutSeam({2, 1, 1, o2, h2, n2, weights, c2, {}}).cost, 0.0);
+}
+
+// The interior's mask: fill inside the frame, replaceable on the inner
+// `overlap` rows of the band, fixed outside; overlap must leave one fixed row.
+TEST(TileSynthesis, InteriorRegionLeavesTheOuterRowsFixed) {
+  const TileGeometry g{16, 8};
+  TileFrame frame;
+  frame.texels.assign(256, kNoSource);
+  frame.onFrame.assign(256, 0);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) frame.onFrame[static_cast<std::size_t>(y * 16 + x)] = std::min({x, y, 15 - x, 15 - y}) < 4;
+  const std::vector<std::uint8_t> r = interiorRegion(g, frame, 3);
+  EXPECT_EQ(r[0], 0);              // corner, border row 0
+  EXPECT_EQ(r[1 * 16 + 8], 2);     // south band, row 1
+  EXPECT_EQ(r[3 * 16 + 3], 2);     // inner corner of the band
+  EXPECT_EQ(r[8 * 16 + 0], 0);     // west, row 0
+  EXPECT_EQ(r[8 * 16 + 8], 1);     // interior
+  EXPECT_EQ(std::count(r.begin(), r.end(), std::uint8_t{1}), 64);
+  EXPECT_EQ(std::count(r.begin(), r.end(), std::uint8_t{0}), 60);  // the outer ring
+  EXPECT_THROW(interiorRegion(g, frame, 4), Error);
+  EXPECT_THROW(interiorRegion(g, frame, -1), Error);
+  const std::vector<std::uint8_t> paper = interiorRegion(g, frame, 0);
+  EXPECT_EQ(std::count(paper.begin(), paper.end(), std::uint8_t{2}), 0);
+}
+
 // Acceptance measurement on a real SH-BTF, run by hand:
 //   BTFTILE_SYNTH_SHBTF=x.shbtf test_synth --gtest_also_run_disabled_tests --gtest_filter='*SeamRatios*'
 // Prints a table (set, method, edge ratio, seam ratio, seconds); asserts nothing about time.
@@ -274,11 +342,15 @@ TEST(TileSynthesis, DISABLED_SeamRatios) {
     o.interiorAvoidRadius = intFromEnv("BTFTILE_SYNTH_AVOID", o.interiorAvoidRadius);
     o.patchTurns = intFromEnv("BTFTILE_SYNTH_TURNS", o.patchTurns);
     o.searchRank = intFromEnv("BTFTILE_SYNTH_RANK", o.searchRank);
+    o.frameOverlap = intFromEnv("BTFTILE_SYNTH_OVERLAP", o.frameOverlap);
+    o.interiorCutCandidates = intFromEnv("BTFTILE_SYNTH_CUTS", o.interiorCutCandidates);
+    o.edgeCutCandidates = intFromEnv("BTFTILE_SYNTH_EDGE_CUTS", o.edgeCutCandidates);
+    if (intFromEnv("BTFTILE_SYNTH_KWATRA", 0)) o.emptyTexelCost = EmptyTexelCost::kZero;
     if (const char* t = std::getenv("BTFTILE_SYNTH_TOLERANCE")) o.tolerance = std::atof(t);
     if (const char* t = std::getenv("BTFTILE_SYNTH_TEXEL_ERROR")) o.maxTexelError = std::atof(t);
     const SynthesizedTileSet tiles = synthesizeTiles(ex, o);
     const SeamMetrics m = measureSeams(tiles, ex);
-    std::printf("%-10s %-10s %10.3f %10.3f %10.3f %8.2f %8.2f %8.2f %8.2f\n", tileSetName(o.set), method,
+    std::printf("%-10s %-10s %10.3f %10.5f %10.3f %8.2f %8.2f %8.2f %8.2f\n", tileSetName(o.set), method,
                 m.planar.edgeRatio, m.planar.seamRatio, m.planar.worstEdgeRatio, tiles.times.corners, tiles.times.edges,
                 tiles.times.interiors, tiles.times.total());
     if (m.surface)

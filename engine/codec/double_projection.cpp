@@ -9,11 +9,31 @@ DoubleProjection::DoubleProjection(int lightBands, int viewBands, const Directio
     : light_(lightBands, lights.vectors(), lights.solidAngles(), fit),
       view_(viewBands, views.vectors(), views.solidAngles(), fit) {}
 
+namespace {
+
+// Texel-channels per task of the fused CPU projection: the light fit's input
+// (~0.8 MB at 81 × 81 directions) streams in, its output and the reordered
+// copy (~0.25 MB each at 5 bands) stay in the core's L2 for the view fit.
+constexpr std::int64_t kFusedTexelChannels = 32;
+
+// Per (texel, channel) the k_l × V block (column v = fit of view v) becomes
+// V × k_l, so the fit over views sees one contiguous column per j_l.
+void reorderBlock(const float* src, float* dst, int kl, int numViews) {
+  for (int v = 0; v < numViews; ++v)
+    for (int j = 0; j < kl; ++j) dst[j * numViews + v] = src[v * kl + j];
+}
+
+}  // namespace
+
 void DoubleProjection::project(const float* samples, std::int64_t texelChannels, float* out, FitBackend& backend,
                                std::vector<float>& scratch, ProjectionTimes* times, FitStats* lightStats,
                                FitStats* viewStats) const {
   ProjectionTimes local;
   ProjectionTimes& t = times ? *times : local;
+  if (dynamic_cast<CpuFitBackend*>(&backend)) {
+    projectFused(samples, texelChannels, out, t, lightStats, viewStats);
+    return;
+  }
   Stopwatch clock;
   const int kl = light_.coefficients();
   const int numViews = views();
@@ -24,19 +44,60 @@ void DoubleProjection::project(const float* samples, std::int64_t texelChannels,
   backend.fit(light_, samples, texelChannels * numViews, lightCoeffs, lightStats);
   t.lightFit += clock.seconds();
   clock.reset();
-  // Per (texel, channel) the k_l × V block (column v = fit of view v) becomes
-  // V × k_l, so the fit over views sees one contiguous column per j_l.
 #pragma omp parallel for schedule(static)
-  for (std::int64_t b = 0; b < texelChannels; ++b) {
-    const float* src = lightCoeffs + b * block;
-    float* dst = reordered + b * block;
-    for (int v = 0; v < numViews; ++v)
-      for (int j = 0; j < kl; ++j) dst[j * numViews + v] = src[v * kl + j];
-  }
+  for (std::int64_t b = 0; b < texelChannels; ++b)
+    reorderBlock(lightCoeffs + b * block, reordered + b * block, kl, numViews);
   t.reorder += clock.seconds();
   clock.reset();
   backend.fit(view_, reordered, texelChannels * kl, out, viewStats);
   t.viewFit += clock.seconds();
+}
+
+void DoubleProjection::projectFused(const float* samples, std::int64_t texelChannels, float* out,
+                                    ProjectionTimes& times, FitStats* lightStats, FitStats* viewStats) const {
+  const int kl = light_.coefficients();
+  const int numViews = views(), numLights = lights();
+  const std::int64_t block = static_cast<std::int64_t>(kl) * numViews;
+  const std::int64_t tasks = (texelChannels + kFusedTexelChannels - 1) / kFusedTexelChannels;
+  std::vector<FitStats> light(static_cast<std::size_t>(tasks)), view(static_cast<std::size_t>(tasks));
+  double seconds[3] = {};  // light fit, reorder, view fit, summed over threads
+  Stopwatch wall;
+#pragma omp parallel
+  {
+    std::vector<float> lightCoeffs(static_cast<std::size_t>(kFusedTexelChannels * block));
+    std::vector<float> reordered(lightCoeffs.size()), fitScratch;
+    double mine[3] = {};
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t task = 0; task < tasks; ++task) {
+      const std::int64_t b0 = task * kFusedTexelChannels;
+      const std::int64_t count = std::min(kFusedTexelChannels, texelChannels - b0);
+      Stopwatch clock;
+      light_.fitSequential(samples + b0 * numViews * numLights, count * numViews, lightCoeffs.data(),
+                           light[static_cast<std::size_t>(task)], fitScratch);
+      mine[0] += clock.seconds();
+      clock.reset();
+      for (std::int64_t b = 0; b < count; ++b)
+        reorderBlock(lightCoeffs.data() + b * block, reordered.data() + b * block, kl, numViews);
+      mine[1] += clock.seconds();
+      clock.reset();
+      view_.fitSequential(reordered.data(), count * kl, out + b0 * coefficientsPerChannel(),
+                          view[static_cast<std::size_t>(task)], fitScratch);
+      mine[2] += clock.seconds();
+    }
+#pragma omp critical(btf_double_projection_times)
+    for (int i = 0; i < 3; ++i) seconds[i] += mine[i];
+  }
+  // The steps interleave on every thread: split the wall time in proportion
+  // to the time the threads spent in each.
+  const double elapsed = wall.seconds(), busy = seconds[0] + seconds[1] + seconds[2];
+  const double share = busy > 0 ? elapsed / busy : 0.0;
+  times.lightFit += seconds[0] * share;
+  times.reorder += seconds[1] * share;
+  times.viewFit += seconds[2] * share;
+  for (std::size_t task = 0; task < light.size(); ++task) {
+    if (lightStats) lightStats->merge(light[task]);
+    if (viewStats) viewStats->merge(view[task]);
+  }
 }
 
 }  // namespace btf::engine

@@ -26,7 +26,8 @@ public:
   int views() const { return view_.samples(); }
   // Output floats per (texel, channel): k_l · k_v, j_l major.
   int coefficientsPerChannel() const { return light_.coefficients() * view_.coefficients(); }
-  // Scratch floats project() needs per (texel, channel).
+  // Scratch floats project() needs per (texel, channel) (an upper bound: the
+  // CPU path needs only per-thread buffers of a few texel-channels).
   std::uint64_t scratchPerChannel() const { return 2ull * light_.coefficients() * views(); }
 
   // `samples`: `texelChannels` runs of V·L floats in BtfSource::readRows order
@@ -37,6 +38,11 @@ public:
                FitStats* viewStats = nullptr) const;
 
 private:
+  // The CPU path: per task of a few texel-channels, light fit, reorder and view
+  // fit on one thread, so the intermediates stay in cache (same bytes).
+  void projectFused(const float* samples, std::int64_t texelChannels, float* out, ProjectionTimes& times,
+                    FitStats* lightStats, FitStats* viewStats) const;
+
   ShFitter<float> light_;
   ShFitter<float> view_;
 };

@@ -21,6 +21,11 @@ namespace {
 constexpr std::int64_t kBlockColumns = 1024;
 constexpr std::int64_t kBlocksPerTask = 4;
 
+// Workspace rows for a fit of n functions: whole lane groups, at most a block.
+std::int64_t blockRows(std::int64_t n) {
+  return std::min(kBlockColumns, (n + kSecularLanes - 1) / kSecularLanes * kSecularLanes);
+}
+
 }  // namespace
 
 const char* fitModeName(FitMode mode) { return mode == FitMode::Cls ? "cls" : "ls"; }
@@ -97,47 +102,39 @@ double ShFitter<Scalar>::solveLambda(const double* rotatedRhs, double energy) co
   const int k = coefficients();
   const SecularSolver<double> solver(lambda_);
   constexpr int kLanes = kSecularLanes;
-  constexpr int kGrid = SecularSolver<double>::kGridPoints;
-  std::vector<double> bb(static_cast<std::size_t>(k) * kLanes), grid(static_cast<std::size_t>(kGrid) * kLanes);
+  std::vector<double> rhs(static_cast<std::size_t>(k) * kLanes), scaled(rhs.size());
   for (int i = 0; i < k; ++i)  // unused lanes repeat the column
-    std::fill_n(bb.begin() + i * kLanes, kLanes, lambda_(i) > 0 ? rotatedRhs[i] * rotatedRhs[i] : 0.0);
-  for (int p = 0; p < kGrid; ++p) {
-    double g = 0;
-    for (int i = 0; i < k; ++i) g += solver.grid()(p, i) * bb[static_cast<std::size_t>(i) * kLanes];
-    for (int lane = 0; lane < kLanes; ++lane) grid[static_cast<std::size_t>(lane * kGrid + p)] = g;
-  }
-  double energies[kLanes], lambdas[kLanes];
-  bool failed[kLanes];
+    std::fill_n(rhs.begin() + i * kLanes, kLanes, lambda_(i) > 0 ? rotatedRhs[i] : 0.0);
+  double energies[kLanes], lambdas[kLanes], norm2[kLanes];
   std::fill(energies, energies + kLanes, energy);
-  solver.solve(bb.data(), kLanes, grid.data(), energies, 1, lambdas, failed);
-  if (!std::isfinite(lambdas[0])) return lambdas[0];  // E <= 0
-  double g = 0;
-  for (int i = 0; i < k; ++i) {
-    const double inv = 1 / (solver.lamSafe()[i] + lambdas[0]);
-    g += bb[static_cast<std::size_t>(i) * kLanes] * inv * inv;
-  }
-  if (failed[0] || g > energy) return solver.bisectLambda(bb.data(), kLanes, energy);  // as fitBlock does
+  solver.solve(rhs.data(), energies, 1, scaled.data(), kLanes, lambdas, norm2);
   return lambdas[0];
 }
 
-// Per-thread buffers of fitBlock, column-major with `rows` (a multiple of
-// kSecularLanes, at least the block's column count) rows: row j is function j
-// of the block, so the λ search reads kSecularLanes functions' coefficient i
-// as one contiguous run.
+// Per-thread buffers of fitBlock, views of caller-owned scratch so that
+// repeated fits reuse them.
 template <typename Scalar>
 struct ShFitter<Scalar>::Workspace {
-  Workspace(std::int64_t rows, int k, int gridPoints)
-      : rotated(Matrix::Zero(rows, k)), squares(Matrix::Zero(rows, k)), scaled(Matrix::Zero(rows, k)),
-        functionMajor(Matrix::Zero(k, rows)), grid(Matrix::Zero(gridPoints, rows)),
+  using Strided = Eigen::Map<Matrix, 0, Eigen::OuterStride<>>;
+  // rows: a multiple of kSecularLanes, at least the block's column count.
+  // scaled's columns are padded by a lane group: a power-of-two stride would
+  // put a group's k runs into one L1 set.
+  Workspace(std::int64_t rows, int k, std::vector<Scalar>& scratch)
+      : functionMajor(reserve(scratch, rows, k), k, rows),
+        scaled(scratch.data() + rows * k, rows, k, Eigen::OuterStride<>(rows + kSecularLanes)),
         energy(static_cast<std::size_t>(rows), 0.0) {}
-  Matrix rotated;        // b' = QᵀYᵀf
-  Matrix squares;        // b'² (CLS)
-  Matrix scaled;         // c' = b'/(Λ+λ)
-  // Function-major (k × rows, gridPoints × rows): the products run with one
-  // column per function, so each function's arithmetic does not depend on
-  // where it sits in the block (the bytes do not depend on the row blocking).
-  Matrix functionMajor;  // b', then b'² (CLS)
-  Matrix grid;           // ‖c(λ_p)‖² at the solver's grid points (CLS)
+  static Scalar* reserve(std::vector<Scalar>& scratch, std::int64_t rows, int k) {
+    const auto size = static_cast<std::size_t>((2 * rows + kSecularLanes) * k);
+    if (scratch.size() < size) scratch.resize(size);
+    return scratch.data();
+  }
+  // b' = QᵀYᵀf, k × rows: the product runs with one column per function, so
+  // each function's arithmetic does not depend on where it sits in the block
+  // (the bytes do not depend on the blocking).
+  Eigen::Map<Matrix> functionMajor;
+  // c' = b'/(Λ+λ), rows × k: row j is function j, so the λ search writes
+  // kSecularLanes functions' coefficient i as one contiguous run.
+  Strided scaled;
   std::vector<double> energy;  // E
 };
 
@@ -145,89 +142,82 @@ template <typename Scalar>
 void ShFitter<Scalar>::fitBlock(const Scalar* input, std::int64_t n, Scalar* output, FitStats& stats,
                                 Workspace& work, std::span<const Scalar> ahead) const {
   constexpr int kLanes = kSecularLanes;
-  const std::int64_t stride = work.rotated.rows();
   const Eigen::Index m = samples();
   const int k = coefficients();
   const bool cls = mode_ == FitMode::Cls;
   const Eigen::Map<const Matrix> f(input, m, n);
-  auto rotatedByFunction = work.functionMajor.leftCols(n);
-  rotatedByFunction.noalias() = projection_ * f;
-  work.rotated.topRows(n) = rotatedByFunction.transpose();
+  Eigen::Map<Matrix> c(output, k, n);
+  auto rotated = work.functionMajor.leftCols(n);
+  rotated.noalias() = projection_ * f;
   // E in Scalar with SIMD partial sums: relative error ~1e-7 in float, far
-  // inside the solver's target margin.
+  // inside the solver's target margin. Fixed-size partial sums reduce in a
+  // fixed order, so E does not depend on the column's position.
+  using Partial = Eigen::Array<Scalar, 8, 1>;
+  const Eigen::Index body = m / 8 * 8;
   const Scalar* w = weights_.data();
   for (std::int64_t j = 0; j < n; ++j) {
     const Scalar* column = input + j * m;
-    Scalar e = 0;
-#pragma omp simd reduction(+ : e)
-    for (Eigen::Index s = 0; s < m; ++s) e += w[s] * column[s] * column[s];
+    Partial sum = Partial::Zero();
+    for (Eigen::Index s = 0; s < body; s += 8) {
+      const Eigen::Map<const Partial> x(column + s);
+      sum += Eigen::Map<const Partial>(w + s) * x * x;
+    }
+    Scalar e = sum.sum();
+    for (Eigen::Index s = body; s < m; ++s) e += w[s] * column[s] * column[s];
     work.energy[static_cast<std::size_t>(j)] = e;
   }
-  if (cls) {
-    work.squares.topRows(n) = work.rotated.topRows(n).array().square();
-    rotatedByFunction = rotatedByFunction.array().square().matrix();
-    work.grid.leftCols(n).noalias() = solver_.grid() * rotatedByFunction;
+  auto record = [&stats](double norm, double e, bool constrained) {
+    ++stats.functions;
+    if (constrained) ++stats.constrained;
+    stats.maxNorm2 = std::max(stats.maxNorm2, norm);
+    stats.sumNorm2 += norm;
+    if (e > 0) stats.maxNormRatio = std::max(stats.maxNormRatio, norm / e);
+  };
+  if (!cls) {
+    // c' = b'/Λ (0 for null directions), in place.
+    const Eigen::Map<const Vector> invLambda(solver_.invLambda(), k);
+    for (std::int64_t j = 0; j < n; ++j) {
+      auto column = rotated.col(j);
+      column.array() *= invLambda.array();
+      record(static_cast<double>(column.squaredNorm()), work.energy[static_cast<std::size_t>(j)], false);
+    }
+    c.noalias() = eigenvectors_ * rotated;
+    return;
   }
 
-  const Scalar* lamSafe = solver_.lamSafe();
-  const Scalar* invLambda = solver_.invLambda();
   // Spread the prefetches of the next block's input, and of this block's
-  // output (for writing), over the lane groups.
+  // output (for writing), over the lane groups, in bursts small enough for
+  // the core's outstanding misses, so they overlap the λ search.
   constexpr std::int64_t kLine = 64 / sizeof(Scalar);
   const std::int64_t groups = (n + kLanes - 1) / kLanes, outputSize = n * k;
-  const std::int64_t linesPerGroup = (static_cast<std::int64_t>(ahead.size()) / kLine + groups) / groups;
+  const auto aheadSize = static_cast<std::int64_t>(ahead.size());
+  const std::int64_t linesPerGroup = (aheadSize / kLine + groups) / groups;
   const std::int64_t outputLinesPerGroup = (outputSize / kLine + groups) / groups;
   std::int64_t prefetched = 0, prefetchedOutput = 0;
-  for (std::int64_t j0 = 0; j0 < n; j0 += kLanes) {
-    for (std::int64_t l = 0; l < linesPerGroup && prefetched < static_cast<std::int64_t>(ahead.size());
-         ++l, prefetched += kLine)
+  auto prefetchInput = [&](std::int64_t lines) {
+    for (std::int64_t l = 0; l < lines && prefetched < aheadSize; ++l, prefetched += kLine)
       __builtin_prefetch(ahead.data() + prefetched);
+  };
+  const std::int64_t stride = work.scaled.outerStride();
+  alignas(64) Scalar rhs[SecularSolver<Scalar>::kMaxCoefficients * kLanes];
+  for (std::int64_t j0 = 0; j0 < n; j0 += kLanes) {
+    prefetchInput(linesPerGroup / 2);
     for (std::int64_t l = 0; l < outputLinesPerGroup && prefetchedOutput < outputSize; ++l, prefetchedOutput += kLine)
       __builtin_prefetch(output + prefetchedOutput, 1);
     const int lanes = static_cast<int>(std::min<std::int64_t>(kLanes, n - j0));
+    // b' of the group, coefficient-major (unused lanes zero).
+    const Scalar* column = work.functionMajor.data() + j0 * k;
+    for (int lane = 0; lane < lanes; ++lane)
+      for (int i = 0; i < k; ++i) rhs[i * kLanes + lane] = column[lane * k + i];
+    for (int lane = lanes; lane < kLanes; ++lane)
+      for (int i = 0; i < k; ++i) rhs[i * kLanes + lane] = 0;
     const double* energy = work.energy.data() + j0;
-    Scalar lambda[kLanes] = {};
-    bool failed[kLanes] = {};
-    if (cls) solver_.solve(work.squares.data() + j0, stride, work.grid.data() + j0 * work.grid.rows(), energy, lanes, lambda,
-                           failed);
-    // c' = b'/(Λ+λ); null directions get 0 (minimum norm); λ = ∞ (f = 0) gives 0.
-    using Lanes = Eigen::Array<Scalar, kLanes, 1>;
-    const Lanes lam = Eigen::Map<const Lanes>(lambda);
-    Lanes norm2 = Lanes::Zero();
-    for (int i = 0; i < k; ++i) {
-      const Eigen::Map<const Lanes> b(work.rotated.data() + i * stride + j0);
-      Eigen::Map<Lanes> c(work.scaled.data() + i * stride + j0);
-      if (!cls || invLambda[i] == 0)
-        c = b * invLambda[i];
-      else
-        c = b * (lam + lamSafe[i]).inverse();
-      norm2 += c.square();
-    }
-    for (int lane = 0; lane < lanes; ++lane) {
-      double norm = norm2[lane];
-      const double e = energy[lane];
-      if (cls && e > 0 && (failed[lane] || norm > e)) {
-        // Newton did not converge, or rounding left the column outside: bisection in double.
-        const std::int64_t j = j0 + lane;
-        const double l = solver_.bisectLambda(work.squares.data() + j, stride, e);
-        lambda[lane] = static_cast<Scalar>(l);
-        norm = 0;
-        for (int i = 0; i < k; ++i) {
-          const double x = invLambda[i] != 0 ? static_cast<double>(work.rotated(j, i)) /
-                                                   (static_cast<double>(lamSafe[i]) + l)
-                                             : 0.0;
-          work.scaled(j, i) = static_cast<Scalar>(x);
-          norm += x * x;
-        }
-      }
-      ++stats.functions;
-      if (lambda[lane] > 0) ++stats.constrained;
-      stats.maxNorm2 = std::max(stats.maxNorm2, norm);
-      stats.sumNorm2 += norm;
-      if (e > 0) stats.maxNormRatio = std::max(stats.maxNormRatio, norm / e);
-    }
+    Scalar lambda[kLanes];
+    double norm2[kLanes];
+    solver_.solve(rhs, energy, lanes, work.scaled.data() + j0, stride, lambda, norm2);
+    prefetchInput(linesPerGroup - linesPerGroup / 2);
+    for (int lane = 0; lane < lanes; ++lane) record(norm2[lane], energy[lane], lambda[lane] > 0);
   }
-  Eigen::Map<Matrix> c(output, k, n);
   c.noalias() = eigenvectors_ * work.scaled.topRows(n).transpose();
 }
 
@@ -240,8 +230,8 @@ void ShFitter<Scalar>::fit(const Scalar* input, std::int64_t n, Scalar* output, 
   std::vector<FitStats> blockStats(static_cast<std::size_t>(blocks));
 #pragma omp parallel
   {
-    const std::int64_t rows = std::min(kBlockColumns, (n + kSecularLanes - 1) / kSecularLanes * kSecularLanes);
-    Workspace work(rows, static_cast<int>(k), SecularSolver<Scalar>::kGridPoints);
+    std::vector<Scalar> scratch;
+    Workspace work(blockRows(n), static_cast<int>(k), scratch);
     // Tasks of a few consecutive blocks, so that the block prefetched while
     // one is solved is mostly the one this thread takes next.
     const std::int64_t tasks = (blocks + kBlocksPerTask - 1) / kBlocksPerTask;
@@ -257,6 +247,23 @@ void ShFitter<Scalar>::fit(const Scalar* input, std::int64_t n, Scalar* output, 
   }
   if (stats)
     for (const FitStats& s : blockStats) stats->merge(s);
+}
+
+template <typename Scalar>
+void ShFitter<Scalar>::fitSequential(const Scalar* input, std::int64_t n, Scalar* output, FitStats& stats,
+                                     std::vector<Scalar>& scratch) const {
+  if (n <= 0) return;
+  const std::int64_t m = samples();
+  const std::int64_t k = coefficients();
+  Workspace work(blockRows(n), static_cast<int>(k), scratch);
+  for (std::int64_t j0 = 0; j0 < n; j0 += kBlockColumns) {
+    const std::int64_t count = std::min(kBlockColumns, n - j0);
+    const std::int64_t next = std::min(kBlockColumns, std::max<std::int64_t>(0, n - j0 - count));
+    FitStats blockStats;
+    fitBlock(input + j0 * m, count, output + j0 * k, blockStats, work,
+             {input + (j0 + count) * m, static_cast<std::size_t>(next * m)});
+    stats.merge(blockStats);
+  }
 }
 
 FitStats measureFit(const ShFitter<float>& fitter, const float* input, std::int64_t n, const float* output) {

@@ -7,11 +7,10 @@
 // with the smallest λ >= 0 such that ‖c‖² <= E, E = ∫_H f² estimated from the
 // samples with solid-angle weights. A = Q Λ Qᵀ is decomposed once per
 // direction set; with b' = Qᵀb, ‖c(λ)‖² = Σ b'ᵢ²/(Λᵢ+λ)² is monotone in λ, so λ
-// is found per function in O(k) a step (fit_lambda.h: a grid of ‖c(λ)‖² from
-// one matrix product brackets λ, then 2–3 Newton steps on 1/‖c(λ)‖; Moré &
-// Sorensen 1983). A block of functions is three matrix products (b' = QᵀYᵀf,
-// the grid, c = Q c') around O(k) work per function, all in the precision of
-// Scalar. Eigenvalues below kRankTolerance·Λmax are treated as exact zeros
+// is found per function in O(k) a step (fit_lambda.h: a division-free grid of
+// ‖c(λ)‖² brackets λ, then ~2 Halley steps on 1/‖c(λ)‖; Moré & Sorensen
+// 1983). A block of functions is two matrix products (b' = QᵀYᵀf, c = Q c')
+// around O(k) work per function, all in the precision of Scalar. Eigenvalues below kRankTolerance·Λmax are treated as exact zeros
 // (their b'ᵢ is zero in exact arithmetic): the fit is then the minimum-norm
 // solution.
 #include "engine/sh/fit_lambda.h"
@@ -21,6 +20,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace btf::engine {
 
@@ -73,6 +73,13 @@ public:
   // dimension M) into `output` (k × n coefficients, column-major). Runs in parallel over column
   // blocks; the result does not depend on the thread count.
   void fit(const Scalar* input, std::int64_t n, Scalar* output, FitStats* stats = nullptr) const;
+  // The same fit on the calling thread only, for callers that parallelise
+  // over their own tasks: the same bytes as fit() over the whole range when
+  // the pieces are whole groups of kSecularLanes columns (the last may be
+  // partial). `scratch` is grown as needed and can be reused across calls.
+  // Accumulates into `stats`.
+  void fitSequential(const Scalar* input, std::int64_t n, Scalar* output, FitStats& stats,
+                     std::vector<Scalar>& scratch) const;
 
   // The pieces a GPU kernel needs to reproduce fit():
   const Matrix& projection() const { return projection_; }     // k × M, QᵀYᵀ (null rows zeroed)

@@ -1,43 +1,81 @@
 #include "engine/sh/fit_lambda.h"
 
+#include "engine/util/error.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+// The eight-double vectors below are passed by value between functions of
+// this file only (all inlined), so the ABI note GCC gives for 64-byte vectors
+// without AVX-512 does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace btf::engine {
 namespace {
 
 constexpr int kLanes = kSecularLanes;
-constexpr int kMaxSteps = 40;  // measured: 2..4 on UBO2003 at 3..8 bands; beyond this, bisection
+constexpr int kMaxSteps = 40;       // measured: 1..3 on UBO2003 at 5 bands; beyond this, bisection
 constexpr double kGridDecades = 7;  // the geometric grid spans [1e-7, 1]·Λmax
+// Largest |u| = |Δλ|/(Λᵢ+λ) for which 1 − u + u² stands in for 1/(1+u): the
+// relative error u³ stays below 1e-9, far under float rounding.
+constexpr double kSeriesLimit = 1e-3;
+// Halley steps are taken while they are at most twice the Newton step.
+constexpr double kHalleyMinDenominator = 0.5;
 
+// kSecularLanes values of T as one GCC vector (one AVX register of floats;
+// plain SSE or scalar code where the target lacks AVX): arithmetic, compares
+// (lanes of −1/0 in M) and `mask ? a : b` blends all stay in registers.
 template <typename T>
-using Lanes = Eigen::Array<T, kLanes, 1>;
+struct Simd;
+template <>
+struct Simd<float> {
+  typedef float V __attribute__((vector_size(kLanes * sizeof(float))));
+  typedef std::int32_t M __attribute__((vector_size(kLanes * sizeof(float))));
+};
+template <>
+struct Simd<double> {
+  typedef double V __attribute__((vector_size(kLanes * sizeof(double))));
+  typedef std::int64_t M __attribute__((vector_size(kLanes * sizeof(double))));
+};
 
-// √x correctly rounded. Eigen's float packet sqrt (EIGEN_FAST_MATH) uses the
-// CPU's approximate rsqrt, whose bits differ between vendors; the double one
-// is exact, so the result is the same on every x86 CPU.
-template <typename T>
-Lanes<T> exactSqrt(const Lanes<T>& x) {
-  return x.template cast<double>().sqrt().template cast<T>();
+template <typename V, typename T>
+V load(const T* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <typename V, typename T>
+void store(T* p, const V& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+template <typename M>
+bool any(const M& m) {
+  for (int lane = 0; lane < kLanes; ++lane)
+    if (m[lane]) return true;
+  return false;
 }
 
-// g(λ) and s(λ) = −g'(λ)/2 for all lanes, in Eigen's SIMD packets. Local
-// accumulators (not the caller's arrays, which could alias bb) keep the loop
-// free of memory round trips.
-template <typename T>
-void secular(int k, const T* lamSafe, const T* bb, std::int64_t stride, const Lanes<T>& lambda, Lanes<T>& g,
-             Lanes<T>& s) {
-  const Lanes<T> lam = lambda;
-  Lanes<T> gl = Lanes<T>::Zero(), sl = Lanes<T>::Zero();
-  for (int i = 0; i < k; ++i) {
-    const Lanes<T> inv = (lam + lamSafe[i]).inverse();
-    const Lanes<T> t = Eigen::Map<const Lanes<T>>(bb + i * stride) * inv.square();
-    gl += t;
-    sl += t * inv;
-  }
-  g = gl;
-  s = sl;
+// √x correctly rounded. Eigen's float packet sqrt (EIGEN_FAST_MATH) uses the
+// CPU's approximate rsqrt, whose bits differ between vendors; the IEEE
+// instructions (sqrtps, and every scalar sqrt) are exact on every x86 CPU.
+inline Simd<float>::V exactSqrt(Simd<float>::V x) {
+#if defined(__AVX__)
+  static_assert(kLanes == 8);
+  return reinterpret_cast<Simd<float>::V>(_mm256_sqrt_ps(reinterpret_cast<__m256>(x)));
+#else
+  for (int lane = 0; lane < kLanes; ++lane) x[lane] = std::sqrt(x[lane]);
+  return x;
+#endif
+}
+inline Simd<double>::V exactSqrt(Simd<double>::V x) {
+  for (int lane = 0; lane < kLanes; ++lane) x[lane] = std::sqrt(x[lane]);
+  return x;
 }
 
 }  // namespace
@@ -45,6 +83,7 @@ void secular(int k, const T* lamSafe, const T* bb, std::int64_t stride, const La
 template <typename T>
 SecularSolver<T>::SecularSolver(const Eigen::VectorXd& lambda) {
   const Eigen::Index k = lambda.size();
+  if (k > kMaxCoefficients) fail("secular solver: {} coefficients, at most {} supported", k, kMaxCoefficients);
   lamSafeD_ = (lambda.array() > 0).select(lambda, 1.0);
   lamSafe_ = lamSafeD_.cast<T>();
   invLambda_ = (lambda.array() > 0).select(lambda.array().inverse(), 0.0).matrix().cast<T>();
@@ -60,51 +99,132 @@ SecularSolver<T>::SecularSolver(const Eigen::VectorXd& lambda) {
 }
 
 template <typename T>
-void SecularSolver<T>::solve(const T* bb, std::int64_t stride, const T* gridValues, const double* energy, int lanes,
-                             T* lambdaOut, bool* failed) const {
-  using Mask = Eigen::Array<bool, kLanes, 1>;
+void SecularSolver<T>::solve(const T* rhs, const double* energy, int lanes, T* scaled, std::int64_t stride,
+                             T* lambdaOut, double* norm2Out) const {
+  using V = typename Simd<T>::V;
+  using M = typename Simd<T>::M;
   const int k = coefficients();
   constexpr T kInf = std::numeric_limits<T>::infinity();
-  Lanes<T> target;
-  for (int lane = 0; lane < kLanes; ++lane)
-    target[lane] = lane < lanes && energy[lane] > 0 ? static_cast<T>(energy[lane] * (1 - kTargetShrink)) : kInf;
+  const V zero = {}, one = zero + T(1);
+  alignas(64) T bb[kMaxCoefficients * kLanes];   // b'ᵢ²
+  alignas(64) T inv[kMaxCoefficients * kLanes];  // 1/(Λᵢ+λ) at each lane's last evaluation
+  V target, live;  // live: 1 where E > 0, else 0 (c = 0)
+  for (int lane = 0; lane < kLanes; ++lane) {
+    const bool used = lane < lanes && energy[lane] > 0;
+    target[lane] = used ? static_cast<T>(energy[lane] * (1 - kTargetShrink)) : kInf;
+    live[lane] = used ? T(1) : T(0);
+  }
+
+  // g on the grid, eight points at a time so the sums stay in registers.
+  static_assert(kGridPoints % 8 == 0);
+  for (int i = 0; i < k; ++i) {
+    const V b = load<V>(rhs + i * kLanes);
+    store(bb + i * kLanes, b * b);
+  }
+  V grid[kGridPoints];
+  for (int p0 = 0; p0 < kGridPoints; p0 += 8) {
+    V sum[8];
+    for (V& x : sum) x = zero;
+    for (int i = 0; i < k; ++i) {
+      const V x = load<V>(bb + i * kLanes);
+      const T* phi = grid_.data() + i * kGridPoints + p0;
+      for (int q = 0; q < 8; ++q) sum[q] += phi[q] * x;
+    }
+    for (int q = 0; q < 8; ++q) grid[p0 + q] = sum[q];
+  }
   // Bracket: g decreases along the grid, so the count of grid points above
   // the target is the index of the first feasible one.
-  int above[kLanes] = {};
-  for (int p = 0; p < kGridPoints; ++p)
-    for (int lane = 0; lane < kLanes; ++lane) above[lane] += gridValues[lane * kGridPoints + p] > target[lane] ? 1 : 0;
-  Lanes<T> ga, gb, la, lb;
-  for (int lane = 0; lane < kLanes; ++lane) {
-    const int p = std::clamp(above[lane], 1, kGridPoints - 1);
-    la[lane] = gridLambda_[p - 1];
-    lb[lane] = gridLambda_[p];
-    ga[lane] = gridValues[lane * kGridPoints + p - 1];
-    gb[lane] = gridValues[lane * kGridPoints + p];
+  V above = zero;
+  for (const V& g : grid) above += g > target ? one : zero;
+  V bracket = above < T(1) ? one : above;
+  bracket = bracket > T(kGridPoints - 1) ? zero + T(kGridPoints - 1) : bracket;
+  V la = zero, lb = zero, ga = grid[0], gb = grid[1];
+  for (int p = 1; p < kGridPoints; ++p) {
+    const M at = bracket == T(p);
+    la = at ? zero + gridLambda_[p - 1] : la;
+    lb = at ? zero + gridLambda_[p] : lb;
+    ga = at ? grid[p - 1] : ga;
+    gb = at ? grid[p] : gb;
   }
-  const Eigen::Map<const Eigen::Array<int, kLanes, 1>> aboveLanes(above);
   // Start inside the bracket where h = 1/√g, nearly linear, meets the target.
-  const Lanes<T> ha = exactSqrt<T>(ga).inverse(), hb = exactSqrt<T>(gb).inverse(), ht = exactSqrt<T>(target).inverse();
-  const Lanes<T> theta = (hb > ha).select(((ht - ha) / (hb - ha)).max(T(0)).min(T(1)), T(0));
-  const Mask zero = !(target < kInf);  // E <= 0 (f = 0 where weighted) or an unused lane: c = 0
-  Lanes<T> lambda = (aboveLanes == kGridPoints).select(gridLambda_[kGridPoints - 1], la + (lb - la) * theta);
-  lambda = zero.select(kInf, (aboveLanes == 0).select(T(0), lambda));
-  Mask active = !zero && aboveLanes > 0, bad = Mask::Constant(false);
+  const V ha = one / exactSqrt(ga), hb = one / exactSqrt(gb), ht = one / exactSqrt(target);
+  V theta = (ht - ha) / (hb - ha);
+  theta = theta > T(1) ? one : theta;
+  theta = hb > ha && theta > T(0) ? theta : zero;
+  const V start = above == T(kGridPoints) ? zero + gridLambda_[kGridPoints - 1] : la + (lb - la) * theta;
+  M active = live != T(0) && above > T(0), bad = active != active;
+  V lambda = active ? start : zero;
 
+  // Lanes that never step keep λ = 0: their reciprocals are 1/Λᵢ.
+  for (int i = 0; i < k; ++i) store(inv + i * kLanes, zero + invLambda_[i]);
+  V evaluated = zero;  // the λ of each lane's stored reciprocals
   const T tolerance = static_cast<T>(kStepTolerance);
-  Lanes<T> g, s;
-  for (int step = 0; step < kMaxSteps && active.any(); ++step) {
-    secular(k, lamSafe_.data(), bb, stride, lambda, g, s);
-    const Lanes<T> excess = exactSqrt<T>(g / target) - 1;
-    const Mask broken = !(s > 0) || !(excess.abs() < kInf);
-    const Lanes<T> next = (lambda + excess * g / s).max(T(0));
-    lambda = (active && !broken).select(next, lambda);
+  for (int step = 0; step < kMaxSteps && any(active); ++step) {
+    // g, s = −g'/2 and q = g''/6 from one set of reciprocals; reciprocals are
+    // kept for the lanes still stepping.
+    V g = zero, s = zero, q = zero;
+    for (int i = 0; i < k; ++i) {
+      const V r = one / (lambda + lamSafe_[i]);
+      store(inv + i * kLanes, active ? r : load<V>(inv + i * kLanes));
+      const V t = load<V>(bb + i * kLanes) * (r * r);
+      const V t3 = t * r;
+      g += t;
+      s += t3;
+      q += t3 * r;
+    }
+    // h = 1/√g: h' = s/g^{3/2}, h''/h' = −3(q/s − s/g). Newton step on h,
+    // with Halley's curvature correction while it is moderate.
+    const V excess = exactSqrt(g / target) - T(1);
+    const V newton = excess * g / s;
+    const V denominator = T(1) - T(1.5) * newton * (q / s - s / g);
+    const V next = lambda + (denominator > T(kHalleyMinDenominator) ? newton / denominator : newton);
+    const V size = excess < T(0) ? -excess : excess;
+    const M broken = !(s > T(0)) || !(size < kInf) || !(next < kInf);
+    evaluated = active ? lambda : evaluated;
+    const M go = active && !broken;
+    lambda = go ? (next > T(0) ? next : zero) : lambda;
     bad = bad || (active && broken);
-    // A step from |excess| <= τ leaves ~τ²: done.
-    active = active && !broken && excess.abs() > tolerance;
+    // A step from |excess| <= τ leaves ~τ³: done.
+    active = go && size > tolerance;
   }
-  for (int lane = 0; lane < kLanes; ++lane) {
-    failed[lane] = lane < lanes && (bad[lane] || active[lane]);
-    lambdaOut[lane] = lane < lanes ? lambda[lane] : T(0);
+
+  // c' = b'/(Λ+λ) from the stored reciprocals r at λ − Δ: r(1 − u + u²), u = Δr.
+  // Lanes with E <= 0 get c' = 0 (live = 0, Δ = 0).
+  const V delta = (lambda - evaluated) * live;
+  V norm2 = zero, series = zero;
+  for (int i = 0; i < k; ++i) {
+    const V r = load<V>(inv + i * kLanes);
+    const V u = delta * r;
+    const V c = (load<V>(rhs + i * kLanes) * live) * r * (T(1) + u * (u - T(1)));
+    store(scaled + i * stride, c);
+    norm2 += c * c;
+    const V size = u < T(0) ? -u : u;
+    series = size > series ? size : series;
+  }
+  for (int lane = 0; lane < lanes; ++lane) {
+    double norm = norm2[lane], l = live[lane] != 0 ? static_cast<double>(lambda[lane]) : kInf;
+    const double e = energy[lane];
+    if (e > 0 && !(series[lane] <= T(kSeriesLimit)) && !bad[lane] && !active[lane]) {
+      // A long last step: divide.
+      norm = 0;
+      for (int i = 0; i < k; ++i) {
+        const T c = rhs[i * kLanes + lane] / (lambda[lane] + lamSafe_[i]);
+        scaled[i * stride + lane] = c;
+        norm += static_cast<double>(c) * c;
+      }
+    }
+    if (e > 0 && (bad[lane] || active[lane] || norm > e)) {
+      // No convergence, or rounding left the column outside: bisection in double.
+      l = bisectLambda(bb + lane, kLanes, e);
+      norm = 0;
+      for (int i = 0; i < k; ++i) {
+        const double x = invLambda_[i] != 0 ? static_cast<double>(rhs[i * kLanes + lane]) / (lamSafeD_(i) + l) : 0.0;
+        scaled[i * stride + lane] = static_cast<T>(x);
+        norm += x * x;
+      }
+    }
+    lambdaOut[lane] = static_cast<T>(l);
+    norm2Out[lane] = norm;
   }
 }
 

@@ -3,19 +3,22 @@
 //
 // In the eigenbasis of A = YᵀY = Q Λ Qᵀ, with b' = Qᵀb, the fit c(λ) has
 // g(λ) = ‖c(λ)‖² = Σ b'ᵢ²/(Λᵢ+λ)², monotone decreasing; CLS wants the smallest
-// λ >= 0 with g(λ) <= E. Solving it costs O(k) per Newton step, so the number
-// of steps is the cost. Two ideas keep it at 2–3 steps per function:
-//  - A grid of g at fixed λ_p (λ = 0 and geometric points relative to Λmax) is
-//    a matrix product, G = Φ (b'²) with Φ_pi = 1/(Λᵢ+λ_p)², which runs at GEMM
-//    speed for a whole block of functions. The grid brackets λ*, and
-//    interpolating h = 1/√g linearly across the bracket starts Newton close
+// λ >= 0 with g(λ) <= E. Every evaluation of g costs k divisions per function,
+// so the number of evaluations is the cost. Three ideas keep it at about two:
+//  - A grid of g at fixed λ_p (λ = 0 and geometric points relative to Λmax),
+//    G_p = Σᵢ Φ_pi b'ᵢ² with Φ_pi = 1/(Λᵢ+λ_p)², needs no division. It brackets
+//    λ*, and interpolating h = 1/√g linearly across the bracket starts close
 //    to the root.
-//  - Newton on h(λ) = 1/√g(λ) (Moré & Sorensen 1983): h is nearly linear and
-//    concave, so steps approach λ* from below with quadratic convergence; a
-//    step taken from |√(g/E)−1| <= τ leaves g within ~τ² of the target.
+//  - Halley steps on h(λ) = 1/√g(λ) (Newton on h: Moré & Sorensen 1983). The
+//    reciprocals 1/(Λᵢ+λ) of an evaluation give g, g' and g'' for a few more
+//    multiply-adds, and the cubic step leaves ~τ³ from |√(g/E)−1| <= τ.
+//  - No final division pass: the coefficients c'ᵢ = b'ᵢ/(Λᵢ+λ) at the last
+//    step's λ come from the reciprocals of the evaluation before it,
+//    1/(d+Δ) = (1/d)(1 − u + u² − …) with u = Δ/d, |u| <~ τ, so the error is
+//    O(τ³) (a lane whose |u| is larger gets true divisions).
 // The target is E(1−δ), a hair inside the constraint, so rounding in the
-// working precision T cannot push ‖c‖² above E; the caller verifies ‖c‖² <= E
-// with the coefficients it computes and falls back to bisection in double
+// working precision T cannot push ‖c‖² above E; the solver checks ‖c‖² <= E
+// with the coefficients it returns and falls back to bisection in double
 // (bisectLambda) in the rare case it does not hold. Every lane does exactly
 // the arithmetic of a lone function, so results do not depend on grouping.
 #include <Eigen/Core>
@@ -24,21 +27,21 @@
 
 namespace btf::engine {
 
-// Functions solved together: one AVX2 register of floats. A group steps until
-// its slowest lane converges; measured faster than 16 lanes.
+// Functions solved together: one AVX2 register of floats.
 inline constexpr int kSecularLanes = 8;
 
 template <typename T>
 class SecularSolver {
 public:
   using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
-  static constexpr int kGridPoints = 16;  // λ = 0, then 15 points from 1e-7·Λmax to Λmax
-  // Relative target margin δ and Newton stopping threshold τ of the precision.
+  static constexpr int kGridPoints = 16;         // λ = 0, then 15 points from 1e-7·Λmax to Λmax
+  static constexpr int kMaxCoefficients = 256;  // 16 bands
+  // Relative target margin δ and step stopping threshold τ of the precision.
   static constexpr double kTargetShrink = sizeof(T) == sizeof(float) ? 4e-6 : 1e-6;
-  static constexpr double kStepTolerance = sizeof(T) == sizeof(float) ? 1e-5 : 1e-7;
+  static constexpr double kStepTolerance = sizeof(T) == sizeof(float) ? 1e-4 : 1e-6;
 
-  // lambda: Λ (k eigenvalues), exact zeros for null directions (whose b'ᵢ the
-  // caller keeps at zero).
+  // lambda: Λ (k <= kMaxCoefficients eigenvalues), exact zeros for null
+  // directions (whose b'ᵢ the caller keeps at zero).
   explicit SecularSolver(const Eigen::VectorXd& lambda);
   SecularSolver() = default;  // empty (k = 0) until assigned
 
@@ -49,16 +52,17 @@ public:
   const T* lamSafe() const { return lamSafe_.data(); }
   const T* invLambda() const { return invLambda_.data(); }
 
-  // λ for kSecularLanes functions; lanes [lanes, kSecularLanes) are ignored.
-  // bb: b'ᵢ² at bb[i * stride + lane] (0 for null directions); gridValues: g at
-  // the grid points (Φ applied to bb), function `lane` at gridValues[lane *
-  // kGridPoints + p]; energy: E per lane. Writes λ (0: unconstrained; +∞:
-  // E <= 0, i.e. c = 0) and sets failed[lane] where Newton did not converge
-  // (then use bisectLambda).
-  void solve(const T* bb, std::int64_t stride, const T* gridValues, const double* energy, int lanes, T* lambda,
-             bool* failed) const;
+  // CLS for kSecularLanes functions; lanes [lanes, kSecularLanes) are ignored.
+  // rhs: b'ᵢ of function `lane` at rhs[i * kSecularLanes + lane] (0 for null
+  // directions), finite; energy: E per lane. Writes, per lane < lanes:
+  // λ (0: unconstrained; +∞: E <= 0, i.e. c = 0), c'ᵢ = b'ᵢ/(Λᵢ+λ) at
+  // scaled[i * stride + lane] (all kSecularLanes entries of each run are
+  // written: pad the destination), and ‖c'‖² (norm2, computed from the
+  // written c'). ‖c'‖² <= E holds for every lane with E > 0.
+  void solve(const T* rhs, const double* energy, int lanes, T* scaled, std::int64_t stride, T* lambda,
+             double* norm2) const;
 
-  // The smallest λ with g(λ) <= E(1−δ) by bisection in double; bb strided.
+  // The smallest λ with g(λ) <= E(1−δ) by bisection in double; bb (b'ᵢ²) strided.
   double bisectLambda(const T* bb, std::int64_t stride, double energy) const;
 
 private:

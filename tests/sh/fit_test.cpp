@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -217,6 +218,37 @@ TEST(ShFit, FloatAgreesWithDoubleAndIsDeterministic) {
     maxDiff = std::max(maxDiff, std::abs(cd[i] - c1[i]));
   }
   EXPECT_LE(maxDiff, 1e-5 * maxAbs);
+}
+
+TEST(ShFit, SequentialFitGivesTheSameBytesForSplitsAtLaneGroups) {
+  const auto dirs = fibonacciCap(81, 88);
+  const auto weights = capWeights(81, 88);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> uniform(0, 1);
+  const int n = 2504;  // blocks of 1024, and pieces that split them
+  std::vector<float> f(81 * n);
+  for (int j = 0; j < n; ++j) {
+    const float gain = j % 13 == 0 ? 0.0f : uniform(rng);  // some all-zero columns
+    for (int s = 0; s < 81; ++s)
+      f[static_cast<std::size_t>(j * 81 + s)] = gain * static_cast<float>(lobe(dirs[static_cast<std::size_t>(s)])) + 0.01f * gain * uniform(rng);
+  }
+  for (FitMode mode : {FitMode::Cls, FitMode::LeastSquares}) {
+    const ShFitter<float> fitter(5, dirs, weights, mode);
+    std::vector<float> whole(25 * n), pieces(25 * n);
+    FitStats wholeStats, pieceStats;
+    fitter.fit(f.data(), n, whole.data(), &wholeStats);
+    std::vector<float> scratch;
+    // Pieces of whole lane groups (Eigen's products take other paths for
+    // single columns and odd remainders).
+    for (int j0 = 0, piece = 8; j0 < n; j0 += piece, piece = piece * 3 + 8) {
+      const int count = std::min(piece, n - j0);
+      fitter.fitSequential(f.data() + j0 * 81, count, pieces.data() + j0 * 25, pieceStats, scratch);
+    }
+    EXPECT_EQ(whole, pieces) << fitModeName(mode);
+    EXPECT_EQ(wholeStats.functions, pieceStats.functions);
+    EXPECT_EQ(wholeStats.constrained, pieceStats.constrained);
+    EXPECT_EQ(wholeStats.maxNorm2, pieceStats.maxNorm2);
+  }
 }
 
 }  // namespace

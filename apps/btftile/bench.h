@@ -2,6 +2,7 @@
 // `btftile bench <stage>`: benchmark programs that print a table and write
 // CSV + JSON. One file per stage registers its subcommand and exposes its
 // table so `bench all` (bench_all.cpp) can sweep every stage into one report.
+#include "apps/btftile/bench_report.h"
 #include "apps/btftile/commands.h"
 #include "engine/util/table.h"
 
@@ -39,8 +40,51 @@ struct BenchSynthArgs {
 // the CLI). bench_synth.cpp.
 Table benchSynthTable(const BenchSynthArgs& args, bool quiet);
 
+// ../shared/data/meshes beside the source tree this binary was built from.
+std::string defaultBenchMeshDir();
+
+struct BenchDressArgs {
+  std::vector<std::string> meshes;  // empty: the default list (bench_dress.cpp), those present
+  std::vector<int> cells = {100, 300, 1000};  // target cell counts (the tile scale)
+  std::string meshDir = defaultBenchMeshDir();  // named meshes: <meshDir>/<name>.obj
+  bool quick = false;
+  std::string out = "bench-out";
+};
+// Per mesh × target cells: dressMesh (polycube map, Surface96 tiling) once;
+// the final map's quality (flips, area ratio p5/median/p95 and p95/p5 spread,
+// angle distortion median/p95/max in degrees) and each stage's seconds.
+// Throws btf::Error for an unknown mesh name or a missing file. bench_dress.cpp.
+Table benchDressTable(const BenchDressArgs& args, bool quiet);
+// The table with its about text and charts (angle p95 and area spread vs
+// total time, one Pareto front per mesh, 300 cells circled), for bench all.
+StageReport benchDressStage(const BenchDressArgs& args, bool quiet);
+// Defaults of the sweep: shared test meshes (by name) + procedural shapes.
+std::vector<std::string> benchDressFullMeshes();
+std::vector<std::string> benchDressQuickMeshes();
+std::vector<int> benchDressQuickCells();
+// The names among `names` that are procedural or whose file exists.
+std::vector<std::string> availableBenchMeshes(const std::vector<std::string>& names, const std::string& meshDir);
+
+struct BenchRenderArgs {
+  bool quick = false;  // smaller images, sparser references, 4-band tiles, 320×240 end to end
+  std::vector<std::string> presets = {"wrinkles", "holes"};  // tile sets; the first one for end to end and effects
+  std::vector<std::string> devices = {"cpu", "gpu"};        // gpu skipped when unavailable
+  int width = 0, height = 0;      // accuracy and effects images; 0: 320×240 (quick 160×120)
+  std::string out = "bench-out";  // inputs (tile sets, dressing) and the end-to-end PNGs go here
+};
+// Environment accuracy vs time (SH 3/4/5 bands per-pixel and per-vertex vs a
+// 4096-spp Monte Carlo reference; Q2-tree and median cut at 16/50/200 lights
+// with shadows vs a shadowed reference), plus the end-to-end rows (640×480
+// bunny, 50 Q2-tree lights, shadows: raster / rays / shading). bench_render.cpp.
+Table benchRenderTable(const BenchRenderArgs& args, bool quiet);
+// One scene with each effect alone and all together: seconds, passes, BVH
+// builds, rays. bench_render.cpp.
+Table benchEffectsTable(const BenchRenderArgs& args, bool quiet);
+
 void addBenchCompress(CLI::App& bench, const GlobalOptions& global, Action& action);  // bench_compress.cpp
 void addBenchSynth(CLI::App& bench, const GlobalOptions& global, Action& action);     // bench_synth.cpp
+void addBenchDress(CLI::App& bench, const GlobalOptions& global, Action& action);     // bench_dress.cpp
+void addBenchRender(CLI::App& bench, const GlobalOptions& global, Action& action);    // bench_render.cpp
 void addBenchAll(CLI::App& bench, const GlobalOptions& global, Action& action);       // bench_all.cpp
 
 }  // namespace btf::app

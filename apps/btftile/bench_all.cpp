@@ -9,7 +9,9 @@
 #include "engine/util/resources.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <cmath>
 #include <memory>
 
 #ifdef BTFTILE_HAS_GPU
@@ -43,34 +45,59 @@ bool isText(const nlohmann::json& row, const char* key, const char* value) {
   return row.contains(key) && row[key].is_string() && row[key].get<std::string>() == value;
 }
 
+// Generated inputs and intermediate files of the stages: <out>/scratch, kept
+// so a later run reuses the inputs; not part of the report.
+std::string scratchDir(const BenchAllArgs& args) { return (std::filesystem::path(args.out) / "scratch").string(); }
+
+// Appends the rows of `more` (same columns) to `table`. JSON objects keep
+// their keys sorted, so cells are copied in column order.
+void appendRows(Table& table, const Table& more) {
+  if (more.columns() != table.columns()) fail("bench all: appending a table with different columns");
+  for (const auto& row : more.toJson()) {
+    std::vector<Table::Cell> cells;
+    for (const std::string& column : more.columns()) {
+      const nlohmann::json& v = row[column];
+      cells.push_back(v.is_string()           ? Table::Cell(v.get<std::string>())
+                      : v.is_number_integer() ? Table::Cell(v.get<long long>())
+                      : v.is_number()         ? Table::Cell(v.get<double>())
+                                              : Table::Cell(NAN));  // NaN is null in JSON
+    }
+    table.addRow(cells);
+  }
+}
+
 StageReport compressStage(const BenchAllArgs& args, bool quiet) {
   Stopwatch clock;
-  StageReport stage{"compress", "", Table({}), {}, 0};
+  StageReport stage{.stage = "compress"};
   BenchCompressArgs bands;
   bands.size = args.quick ? 32 : 64;
   bands.bands = args.quick ? std::vector<int>{2, 3, 4, 5} : std::vector<int>{2, 3, 4, 5, 6, 7};
-  bands.out = args.out;
-  bands.devices = args.devices;
+  bands.out = scratchDir(args);
+  // Both fits on the CPU; other devices (the GPU) with CLS only, the fit the
+  // CPU vs GPU chart compares — on lavapipe GPU rows cost ~10× the CPU's and
+  // least squares there would double the stage for a row no chart shows.
+  std::vector<std::string> others;
+  for (const std::string& d : args.devices)
+    if (d != "cpu") others.push_back(d);
+  bands.devices = {"cpu"};
   Table table = benchCompressTable(bands, quiet);
+  if (!others.empty()) {
+    BenchCompressArgs device = bands;
+    device.devices = others;
+    device.fits = {"cls"};
+    appendRows(table, benchCompressTable(device, quiet));
+  }
   BenchCompressArgs bits = bands;
   bits.bands = {args.quick ? 4 : 5};
   bits.fits = {"cls"};
-  bits.devices = {"cpu"};
   bits.bits = {3, 4, 5, 6, 7};  // 8 is in the bands sweep already
-  const Table bitsTable = benchCompressTable(bits, quiet);
-  for (const auto& row : bitsTable.toJson()) {
-    std::vector<Table::Cell> cells;
-    for (auto it = row.begin(); it != row.end(); ++it)
-      cells.push_back(it->is_string()           ? Table::Cell(it->get<std::string>())
-                      : it->is_number_integer() ? Table::Cell(it->get<long long>())
-                                                : Table::Cell(it->get<double>()));
-    table.addRow(cells);
-  }
+  appendRows(table, benchCompressTable(bits, quiet));
   stage.table = std::move(table);
   const int defaultBands = args.quick ? 4 : 5;
   stage.about = fmt::format(
-      "Synthetic `wrinkles` BTF, {0}×{0} texels, UBO2003 directions (81 × 81). Swept: SH bands (light = view) × fit "
-      "(CLS vs least squares) × device at 8 bits, and quantization bits at {1} bands CLS on the CPU. Accuracy is the "
+      "Synthetic `wrinkles` BTF, {0}×{0} texels, UBO2003 directions (81 × 81). Swept at 8 bits: SH bands (light = "
+      "view) × fit (CLS vs least squares) on the CPU, and the bands with CLS on the GPU when there is one; quantization "
+      "bits at {1} bands CLS on the CPU. Accuracy is the "
       "RMSE at 200 held-out direction pairs after quantization (exact ground truth of the generator); time is the "
       "whole compression (read, both fits, evaluation, write). `projection_over_eigen` compares the fits with plain "
       "Eigen products of the same shapes.",
@@ -83,19 +110,21 @@ StageReport compressStage(const BenchAllArgs& args, bool quiet) {
                           "compression time (s)", "rmse_heldout_q", "held-out RMSE after quantization (linear radiance)",
                           "fit", "bands", true, true,
                           [](const nlohmann::json& r) { return isText(r, "device", "cpu") && isInt(r, "bits", 8); },
-                          defaultRow});
-  stage.charts.push_back({"compress_bits", "Compression: quantization bits (CLS, CPU)", "output_bytes",
-                          "output size (bytes)", "rmse_heldout_q", "held-out RMSE after quantization (linear radiance)",
-                          "", "bits", true, true,
+                          defaultRow, false});
+  // The .shbtf stores one byte per code whatever the bits, so its size does
+  // not fall with them: the cost axis is the bits per coefficient themselves.
+  stage.charts.push_back({"compress_bits", "Compression: quantization bits (CLS, CPU)", "bits",
+                          "quantization bits per coefficient (the .shbtf stores one byte each)", "rmse_heldout_q",
+                          "held-out RMSE after quantization (linear radiance)", "", "", false, true,
                           [defaultBands](const nlohmann::json& r) {
                             return isText(r, "device", "cpu") && isText(r, "fit", "cls") && isInt(r, "bands", defaultBands);
                           },
-                          defaultRow});
+                          defaultRow, false, true});
   stage.charts.push_back({"compress_devices", "Compression: CPU vs GPU (CLS, 8 bits)", "seconds", "compression time (s)",
                           "rmse_heldout_q", "held-out RMSE after quantization (linear radiance)", "device", "bands",
                           true, true,
                           [](const nlohmann::json& r) { return isText(r, "fit", "cls") && isInt(r, "bits", 8); },
-                          defaultRow});
+                          defaultRow, false});
   stage.seconds = clock.seconds();
   return stage;
 }
@@ -103,7 +132,7 @@ StageReport compressStage(const BenchAllArgs& args, bool quiet) {
 StageReport synthStage(const BenchAllArgs& args, bool quiet) {
   Stopwatch clock;
   BenchSynthArgs synth;
-  synth.out = args.out;
+  synth.out = scratchDir(args);
   synth.presets = args.quick ? std::vector<std::string>{"wrinkles", "holes"} : engine::syntheticPresetNames();
   synth.bands = args.quick ? std::vector<int>{3} : std::vector<int>{5};
   synth.size = args.quick ? 64 : 128;
@@ -113,7 +142,7 @@ StageReport synthStage(const BenchAllArgs& args, bool quiet) {
   // measures it; the report keeps to rank 32 so the full run stays under 30 min.
   synth.quick = true;
   Table table = benchSynthTable(synth, quiet);
-  StageReport stage{"synth", "", std::move(table), {}, 0};
+  StageReport stage{.stage = "synth", .table = std::move(table)};
   stage.about = fmt::format(
       "Synthetic presets compressed to {}×{} texels, tiles w = {}, h = {}, bands {}. Four-step (paper §3.2) vs the "
       "diamond baseline of Cohen et al. 2003 with the same graph cut and metric{}. Accuracy is the seam ratio "
@@ -121,13 +150,88 @@ StageReport synthStage(const BenchAllArgs& args, bool quiet) {
       "planar tiling ÷ the exemplar's); time is the whole synthesis.",
       synth.size, synth.size, synth.tileSize, synth.edgeHeight, synth.bands.front(),
       " (search rank 32; `btftile bench synth` adds rank 0 and Surface96 on a cube)");
+  // One series per preset (its methods are the alternatives), labelled by method.
   stage.charts.push_back({"synth_methods", "Tile synthesis: four-step vs diamond (Planar16)", "total_s",
-                          "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)", "method",
-                          "preset", true, false,
+                          "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)", "preset",
+                          "method", true, false,
                           [](const nlohmann::json& r) { return isText(r, "set", "Planar16"); },
                           [](const nlohmann::json& r) {
                             return isText(r, "method", "four-step") && isInt(r, "search_rank", 32);
-                          }});
+                          },
+                          true});
+  stage.seconds = clock.seconds();
+  return stage;
+}
+
+// Tile scale sweep of the dressing (bench_dress.cpp). Quick: bunny (when the
+// shared meshes are there) and the procedural shapes at 2 scales; full: every
+// mesh at 4 scales.
+StageReport dressStage(const BenchAllArgs& args, bool quiet) {
+  BenchDressArgs dress;
+  dress.out = scratchDir(args);
+  dress.quick = args.quick;
+  dress.meshes = availableBenchMeshes(args.quick ? benchDressQuickMeshes() : benchDressFullMeshes(), dress.meshDir);
+  dress.cells = args.quick ? benchDressQuickCells() : std::vector<int>{100, 300, 1000, 3000};
+  return benchDressStage(dress, quiet);
+}
+
+// The render stage: environment bands, per-pixel vs per-vertex rotation,
+// sampled lights (Q2-tree vs median cut), CPU vs GPU, and the effects table
+// (each effect alone and all together on one scene). The CPU renderer
+// (engine/render/cpu_renderer.h) is not in the tree yet: until it is wired
+// here the stage is reported as not available and the effects section says
+// it was not measured — no numbers are made up for it.
+StageReport renderStage(const BenchAllArgs& args, bool quiet) {
+  Stopwatch clock;
+  BenchRenderArgs render;
+  render.quick = args.quick;
+  render.out = scratchDir(args);
+  render.devices = args.devices;
+  if (args.quick) render.presets = {"wrinkles"};
+  StageReport stage{.stage = "render", .table = benchRenderTable(render, quiet)};
+  stage.about = fmt::format(
+      "Environment lighting of a dressed mesh (the bunny with ../shared present, else procedural three-holes; "
+      "grace.hdr, else the procedural sky) with tile sets of the presets {}. Accuracy is the relative RMSE against "
+      "a Monte Carlo reference of the same SH BTF and the full environment map (importance-sampled, 4096 samples "
+      "per pixel on a pixel stride; with shadows for the sampled lights). Swept: SH bands 3/4/5 with per-pixel "
+      "and per-vertex rotation (no shadows), Q2-tree and median cut at 16/50/200 lights (shadows, Embree rays), "
+      "CPU reference vs Vulkan. The end-to-end rows render 640×480 with 50 Q2-tree lights and shadows, split "
+      "into raster, rays and shading.",
+      fmt::join(render.presets, ", "));
+  const std::string first = render.presets.front();
+  auto accuracyOf = [first](const char* device) {
+    return [first, device](const nlohmann::json& r) {
+      return isText(r, "case", "accuracy") && isText(r, "preset", first.c_str()) && isText(r, "device", device);
+    };
+  };
+  auto shRows = [accuracy = accuracyOf("cpu")](const nlohmann::json& r) {
+    return accuracy(r) && (isText(r, "method", "sh-per-pixel") || isText(r, "method", "sh-per-vertex"));
+  };
+  auto sampledRows = [accuracy = accuracyOf("cpu")](const nlohmann::json& r) {
+    return accuracy(r) && (isText(r, "method", "q2tree") || isText(r, "method", "median-cut"));
+  };
+  stage.charts.push_back({"render_sh_bands", "Environment in the SH domain (no shadows): bands and rotation",
+                          "seconds", "render time (s)", "rel_rmse", "relative RMSE vs Monte Carlo", "method", "bands",
+                          true, true, shRows,
+                          [](const nlohmann::json& r) { return isText(r, "method", "sh-per-pixel") && isInt(r, "bands", 5); }});
+  stage.charts.push_back({"render_sampled_lights", "Environment with shadows: Q2-tree vs median cut",
+                          "seconds", "render time (s)", "rel_rmse", "relative RMSE vs shadowed Monte Carlo", "method",
+                          "lights", true, true, sampledRows,
+                          [](const nlohmann::json& r) { return isText(r, "method", "q2tree") && isInt(r, "lights", 50); }});
+  stage.charts.push_back({"render_devices", "Environment lighting: CPU reference vs Vulkan", "seconds",
+                          "render time (s)", "rel_rmse", "relative RMSE vs Monte Carlo", "device", "method", true, true,
+                          [first](const nlohmann::json& r) {
+                            return isText(r, "case", "accuracy") && isText(r, "preset", first.c_str());
+                          },
+                          [](const nlohmann::json& r) {
+                            return isText(r, "device", "cpu") && isText(r, "method", "q2tree") && isInt(r, "lights", 50);
+                          },
+                          true});
+  stage.tables.push_back({"render_effects", "Effects",
+                          "Render time of one scene with each effect on alone and all together: passes run, Embree "
+                          "scenes built for shadows and shadow rays cast (effect_plan.h). An effect the scene does "
+                          "not ask for costs nothing.",
+                          benchEffectsTable(render, quiet)});
   stage.seconds = clock.seconds();
   return stage;
 }
@@ -138,10 +242,11 @@ StageReport stabilityStage() {
   Table table({"area", "hard case", "quantity", "bound", "measured", "passed"});
   for (const auto& c : engine::runStabilityChecks())
     table.addRow({c.area, c.input, c.quantity, c.bound, c.measured, std::string(c.passed() ? "yes" : "NO")});
-  return {"stability",
-          "The numerical hard cases of `engine/stability` (the same registry `tests/stability` asserts): each row is "
-          "an adversarial input, the quantity measured on it and the bound it must stay within.",
-          std::move(table), {}, clock.seconds()};
+  return {.stage = "stability",
+          .about = "The numerical hard cases of `engine/stability` (the same registry `tests/stability` asserts): "
+                   "each row is an adversarial input, the quantity measured on it and the bound it must stay within.",
+          .table = std::move(table),
+          .seconds = clock.seconds()};
 }
 
 void runBenchAll(const BenchAllArgs& args, const GlobalOptions& global) {
@@ -152,6 +257,8 @@ void runBenchAll(const BenchAllArgs& args, const GlobalOptions& global) {
   std::vector<StageReport> stages;
   stages.push_back(compressStage(args, global.quiet));
   stages.push_back(synthStage(args, global.quiet));
+  stages.push_back(dressStage(args, global.quiet));
+  stages.push_back(renderStage(args, global.quiet));
   stages.push_back(stabilityStage());
   writeBenchReport(out, machine, stages);
   if (!global.quiet)
@@ -168,7 +275,8 @@ void addBenchAll(CLI::App& bench, const GlobalOptions& global, Action& action) {
       "all",
       "Every stage's benchmark with each accuracy knob swept while the others stay fixed; writes CSV + JSON\n"
       "per stage, accuracy-versus-time charts (PNG, Pareto front and default marked), run.json (machine,\n"
-      "revision) and report.md into --out. --quick is a smaller sweep (minutes).");
+      "revision) and report.md into --out (generated inputs under --out/scratch). --quick is a smaller\n"
+      "sweep (minutes).");
   cmd->add_option("--out", args->out, "Report folder")->capture_default_str();
   cmd->add_flag("--quick", args->quick, "Smaller inputs and sweeps");
   cmd->add_option("--devices", args->devices, "Devices to compare where a stage has both (gpu skipped when unavailable)")

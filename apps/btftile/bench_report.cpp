@@ -53,6 +53,24 @@ std::string cellText(const nlohmann::json& v) {
   return v.dump();
 }
 
+// The table as a Markdown table ("" when it has no rows).
+std::string markdownTable(const Table& table) {
+  const nlohmann::json rows = table.toJson();
+  if (rows.empty()) return "";
+  const std::vector<std::string>& columns = table.columns();
+  std::string md = "|";
+  for (const auto& c : columns) md += fmt::format(" {} |", c);
+  md += "\n|";
+  for (std::size_t i = 0; i < columns.size(); ++i) md += " --- |";
+  md += "\n";
+  for (const auto& row : rows) {
+    md += "|";
+    for (const auto& c : columns) md += fmt::format(" {} |", cellText(row[c]));
+    md += "\n";
+  }
+  return md + "\n";
+}
+
 }  // namespace
 
 nlohmann::json MachineInfo::toJson() const {
@@ -103,13 +121,15 @@ void plotChart(const std::filesystem::path& dir, const nlohmann::json& rows, con
   std::map<std::string, std::vector<const nlohmann::json*>> series;  // ordered by name: stable colours
   std::vector<double> xs, ys;
   std::vector<const nlohmann::json*> all;
+  std::vector<std::string> seriesOf;  // per point of `all`
   for (const auto& row : rows) {
     if (spec.keep && !spec.keep(row)) continue;
     if (!row.contains(spec.xColumn) || !row.contains(spec.yColumn)) continue;
     const auto &x = row[spec.xColumn], &y = row[spec.yColumn];
     if (!finiteNumber(x) || !finiteNumber(y)) continue;
     if ((spec.logX && x.get<double>() <= 0) || (spec.logY && y.get<double>() <= 0)) continue;
-    series[spec.seriesColumn.empty() ? std::string("all") : cellText(row[spec.seriesColumn])].push_back(&row);
+    seriesOf.push_back(spec.seriesColumn.empty() ? std::string("all") : cellText(row[spec.seriesColumn]));
+    series[seriesOf.back()].push_back(&row);
     xs.push_back(x.get<double>());
     ys.push_back(y.get<double>());
     all.push_back(&row);
@@ -117,14 +137,22 @@ void plotChart(const std::filesystem::path& dir, const nlohmann::json& rows, con
   if (all.empty()) fail("chart {}: no plottable rows ({} vs {})", spec.file, spec.yColumn, spec.xColumn);
 
   std::string script;
+  // Paths relative to the report folder, so the script re-plots wherever the
+  // folder is copied to.
+  script += fmt::format("# {}: re-plot with `gnuplot {}.gnuplot` in this folder\n", spec.title, spec.file);
   script += fmt::format("set terminal pngcairo size 900,600 enhanced font 'DejaVu Sans,11'\nset output {}\n",
-                        quoted((dir / (spec.file + ".png")).string()));
+                        quoted(spec.file + ".png"));
   script += fmt::format("set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right top\n",
                         quoted(spec.title), quoted(spec.xLabel), quoted(spec.yLabel));
   if (spec.logX) script += "set logscale x\n";
   if (spec.logY) script += "set logscale y\n";
   std::vector<std::string> plots;
   int block = 0;
+  if (spec.sortByX)
+    for (auto& [name, points] : series)
+      std::stable_sort(points.begin(), points.end(), [&](const nlohmann::json* a, const nlohmann::json* b) {
+        return (*a)[spec.xColumn].get<double>() < (*b)[spec.xColumn].get<double>();
+      });
   for (const auto& [name, points] : series) {
     script += fmt::format("$S{} << EOD\n", block);
     // Rows in table order, i.e. along the swept knob.
@@ -133,15 +161,36 @@ void plotChart(const std::filesystem::path& dir, const nlohmann::json& rows, con
                             quoted(spec.labelColumn.empty() ? "" : cellText((*row)[spec.labelColumn])));
     script += "EOD\n";
     const std::string title = spec.seriesColumn.empty() ? "runs" : spec.seriesColumn + " = " + name;
-    plots.push_back(fmt::format("$S{} using 1:2 with linespoints pt 7 ps 1.2 title {}", block, quoted(title)));
+    // Explicit colours: label plots would otherwise advance the colour cycle.
+    plots.push_back(
+        fmt::format("$S{} using 1:2 with linespoints lc {} pt 7 ps 1.2 title {}", block, block + 1, quoted(title)));
     if (!spec.labelColumn.empty())
       plots.push_back(fmt::format("$S{} using 1:2:3 with labels offset 0.8,0.6 font ',9' notitle", block));
+    if (spec.paretoPerSeries) {
+      std::vector<double> sx, sy;
+      for (std::size_t i = 0; i < all.size(); ++i)
+        if (seriesOf[i] == name) {
+          sx.push_back(xs[i]);
+          sy.push_back(ys[i]);
+        }
+      script += fmt::format("$P{} << EOD\n", block);
+      for (std::size_t i : paretoFront(sx, sy)) script += fmt::format("{} {}\n", sx[i], sy[i]);
+      script += "EOD\n";
+      // Grey dashed steps through each series' non-dominated points, which are
+      // boxed (a one-point front has no line).
+      plots.push_back(fmt::format("$P{} using 1:2 with steps lw 2 lc rgb '#555555' dt 2 notitle", block));
+      plots.push_back(fmt::format("$P{} using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' {}", block,
+                                  block + 1 == static_cast<int>(series.size()) ? "title 'Pareto front (per series)'"
+                                                                               : "notitle"));
+    }
     ++block;
   }
-  script += "$PARETO << EOD\n";
-  for (std::size_t i : paretoFront(xs, ys)) script += fmt::format("{} {}\n", xs[i], ys[i]);
-  script += "EOD\n";
-  plots.push_back("$PARETO using 1:2 with steps lw 2 lc rgb '#555555' dt 2 title 'Pareto front'");
+  if (!spec.paretoPerSeries) {
+    script += "$PARETO << EOD\n";
+    for (std::size_t i : paretoFront(xs, ys)) script += fmt::format("{} {}\n", xs[i], ys[i]);
+    script += "EOD\n";
+    plots.push_back("$PARETO using 1:2 with steps lw 2 lc rgb '#555555' dt 2 title 'Pareto front'");
+  }
   std::string defaults;
   for (std::size_t i = 0; i < all.size(); ++i)
     if (spec.isDefault && spec.isDefault(*all[i])) defaults += fmt::format("{} {}\n", xs[i], ys[i]);
@@ -159,11 +208,12 @@ void plotChart(const std::filesystem::path& dir, const nlohmann::json& rows, con
   // failed plot never leaves a broken image under the final name.
   const auto temp = tempPathFor(dir / (spec.file + ".png"));
   std::string tempScript = script;
-  const std::string finalName = quoted((dir / (spec.file + ".png")).string());
-  tempScript.replace(tempScript.find(finalName), finalName.size(), quoted(temp.string()));
+  const std::string finalName = "set output " + quoted(spec.file + ".png");
+  tempScript.replace(tempScript.find(finalName), finalName.size(), "set output " + quoted(temp.filename().string()));
   const auto tempScriptPath = tempPathFor(scriptPath);
   writeFileAtomically(tempScriptPath, tempScript);
-  const std::string log = commandOutput(fmt::format("gnuplot {} 2>&1", quoted(tempScriptPath.string())));
+  const std::string log = commandOutput(fmt::format("cd {} && gnuplot {} 2>&1", quoted(dir.string()),
+                                                    quoted(tempScriptPath.filename().string())));
   std::filesystem::remove(tempScriptPath);
   if (!std::filesystem::exists(temp) || std::filesystem::file_size(temp) == 0) {
     std::error_code ec;
@@ -182,11 +232,24 @@ void writeBenchReport(const std::filesystem::path& dir, const MachineInfo& machi
                     machine.cpu, machine.cores, static_cast<double>(machine.memoryBytes) / (1ull << 30),
                     machine.vulkanDevice.empty() ? "none" : machine.vulkanDevice, machine.gitRevision, machine.date);
   md += "Every number below comes from the tables of this run (CSV and JSON beside this file). "
-        "Charts show accuracy against time with each knob swept while the others stay fixed; the dashed "
-        "line is the Pareto front (nothing is both faster and more accurate), the circle the default setting.\n\n";
+        "Charts show accuracy against time with each knob swept while the others stay fixed; the dashed grey "
+        "line is the Pareto front (nothing is both faster and more accurate) — one per series, its points boxed, "
+        "where series are different inputs (meshes, presets) — and the circle the default setting. Times are wall "
+        "clock on the machine above, which may have been shared with other work.\n\n";
   for (const StageReport& stage : stages) {
+    if (!stage.unavailable.empty()) {
+      run["stages"].push_back({{"stage", stage.stage}, {"available", false}, {"why", stage.unavailable}});
+      md += fmt::format("## {0}\n\n{0} stage: not available ({1}).\n\n", stage.stage, stage.unavailable);
+      for (const ReportTable& extra : stage.tables)
+        md += fmt::format("### {}\n\nNot measured in this run: the {} stage did not run.\n\n", extra.title,
+                          stage.stage);
+      continue;
+    }
     stage.table.write(dir / stage.stage);
-    run["stages"].push_back({{"stage", stage.stage}, {"seconds", stage.seconds}, {"rows", stage.table.rows()}});
+    nlohmann::json tables = nlohmann::json::array();
+    for (const ReportTable& extra : stage.tables) tables.push_back(extra.name);
+    run["stages"].push_back(
+        {{"stage", stage.stage}, {"seconds", stage.seconds}, {"rows", stage.table.rows()}, {"tables", tables}});
     md += fmt::format("## {}\n\n{}\n\nRun time {:.1f} s. Data: [{}.csv]({}.csv), [{}.json]({}.json).\n\n", stage.stage,
                       stage.about, stage.seconds, stage.stage, stage.stage, stage.stage, stage.stage);
     const nlohmann::json rows = stage.table.toJson();
@@ -194,19 +257,12 @@ void writeBenchReport(const std::filesystem::path& dir, const MachineInfo& machi
       plotChart(dir, rows, chart);
       md += fmt::format("![{}]({}.png)\n\n", chart.title, chart.file);
     }
-    if (!rows.empty()) {
-      const std::vector<std::string>& columns = stage.table.columns();
-      md += "|";
-      for (const auto& c : columns) md += fmt::format(" {} |", c);
-      md += "\n|";
-      for (std::size_t i = 0; i < columns.size(); ++i) md += " --- |";
-      md += "\n";
-      for (const auto& row : rows) {
-        md += "|";
-        for (const auto& c : columns) md += fmt::format(" {} |", cellText(row[c]));
-        md += "\n";
-      }
-      md += "\n";
+    md += markdownTable(stage.table);
+    for (const ReportTable& extra : stage.tables) {
+      extra.table.write(dir / extra.name);
+      md += fmt::format("### {}\n\n{}\n\nData: [{}.csv]({}.csv), [{}.json]({}.json).\n\n", extra.title, extra.about,
+                        extra.name, extra.name, extra.name, extra.name);
+      md += markdownTable(extra.table);
     }
   }
   writeFileAtomically(dir / "run.json", run.dump(2) + "\n");
@@ -224,8 +280,16 @@ std::string compareBenchRuns(const std::filesystem::path& newDir, const std::fil
   std::string out = fmt::format("comparing {} ({}) with {} ({}): ratios new / old\n", newDir.string(),
                                 newRun["machine"].value("git_revision", "?"), oldDir.string(),
                                 oldRun["machine"].value("git_revision", "?"));
+  std::vector<std::string> names;  // stage tables, each followed by its further tables
   for (const auto& stage : newRun["stages"]) {
-    const std::string name = stage["stage"].get<std::string>();
+    if (!stage.value("available", true)) {
+      out += fmt::format("\n{}: not available in the new run\n", stage["stage"].get<std::string>());
+      continue;
+    }
+    names.push_back(stage["stage"].get<std::string>());
+    for (const auto& extra : stage.value("tables", nlohmann::json::array())) names.push_back(extra.get<std::string>());
+  }
+  for (const std::string& name : names) {
     const auto oldRows = nlohmann::json::parse(readText(oldDir / (name + ".json")), nullptr, false);
     const auto newRows = nlohmann::json::parse(readText(newDir / (name + ".json")), nullptr, false);
     if (oldRows.is_discarded() || newRows.is_discarded() || !oldRows.is_array()) {

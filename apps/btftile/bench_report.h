@@ -30,7 +30,9 @@ MachineInfo describeMachine(const std::string& vulkanDevice);
 // the table (Table::toJson). Points: x = rows[xColumn] (a time), y =
 // rows[yColumn] (an error); one line per distinct seriesColumn value, each
 // point labelled with labelColumn; the Pareto front over all points
-// (smaller x and y are better) is drawn on top, the default point circled.
+// (smaller x and y are better) is drawn on top — or one front per series when
+// paretoPerSeries (points of different series are not alternatives, e.g.
+// different meshes) — and the default point(s) circled.
 struct ChartSpec {
   std::string file;   // PNG file stem in the report folder
   std::string title;
@@ -41,6 +43,10 @@ struct ChartSpec {
   bool logX = true, logY = true;
   std::function<bool(const nlohmann::json&)> keep;       // rows to plot (all if empty)
   std::function<bool(const nlohmann::json&)> isDefault;  // the default setting
+  bool paretoPerSeries = false;
+  // Points of a series joined in ascending x instead of table order (for a
+  // knob on the x axis whose default row comes from another sweep).
+  bool sortByX = false;
 };
 
 // Indices of the non-dominated points (minimising both), in ascending x.
@@ -50,16 +56,31 @@ std::vector<std::size_t> paretoFront(const std::vector<double>& x, const std::ve
 // re-plotting). Throws btf::Error when gnuplot fails or no row is plottable.
 void plotChart(const std::filesystem::path& dir, const nlohmann::json& rows, const ChartSpec& spec);
 
-struct StageReport {
-  std::string stage;   // "compress", "synth", ...
-  std::string about;   // what was swept, one paragraph (Markdown)
+// A further table of a stage, in its own section of report.md and its own
+// <dir>/<name>.csv/.json (the render stage's effects table).
+struct ReportTable {
+  std::string name;   // file stem
+  std::string title;  // section heading
+  std::string about;  // one paragraph (Markdown)
   Table table;
-  std::vector<ChartSpec> charts;
-  double seconds = 0;
 };
 
-// Writes <dir>/<stage>.csv/.json per stage, the charts, <dir>/run.json
-// (machine + stages) and <dir>/report.md, all atomically.
+// Every member has a default, so stages are built with designated initializers.
+struct StageReport {
+  std::string stage{};  // "compress", "synth", ...
+  std::string about{};  // what was swept, one paragraph (Markdown)
+  Table table = Table({});
+  std::vector<ChartSpec> charts{};
+  double seconds = 0;
+  std::vector<ReportTable> tables{};  // further sections of the stage
+  // Non-empty: the stage did not run, and why. report.md then says
+  // "<stage> stage: not available (<why>)" and names each further table as
+  // not measured; no CSV, JSON or chart is written for it.
+  std::string unavailable{};
+};
+
+// Writes <dir>/<stage>.csv/.json per stage (and per further table), the
+// charts, <dir>/run.json (machine + stages) and <dir>/report.md, atomically.
 void writeBenchReport(const std::filesystem::path& dir, const MachineInfo& machine,
                       const std::vector<StageReport>& stages);
 

@@ -7,6 +7,8 @@ void addBenchCommand(CLI::App& app, const GlobalOptions& global, Action& action)
   bench->require_subcommand(1);
   addBenchCompress(*bench, global, action);
   addBenchSynth(*bench, global, action);
+  addBenchDress(*bench, global, action);
+  addBenchRender(*bench, global, action);
   addBenchAll(*bench, global, action);
 }
 

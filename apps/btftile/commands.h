@@ -25,5 +25,7 @@ void addDressCommand(CLI::App& app, const GlobalOptions& global, Action& action)
 void addBatchCommand(CLI::App& app, const GlobalOptions& global, Action& action);    // cmd_batch.cpp
 void addPreviewCommand(CLI::App& app, const GlobalOptions& global, Action& action);  // cmd_preview.cpp
 void addSynthCommand(CLI::App& app, const GlobalOptions& global, Action& action);    // cmd_synth.cpp
+void addRenderCommand(CLI::App& app, const GlobalOptions& global, Action& action);   // cmd_render.cpp
+void addViewCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_view.cpp
 
 }  // namespace btf::app

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   btf::app::addBatchCommand(app, global, action);
   btf::app::addPreviewCommand(app, global, action);
   btf::app::addSynthCommand(app, global, action);
+  btf::app::addRenderCommand(app, global, action);
+  btf::app::addViewCommand(app, global, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

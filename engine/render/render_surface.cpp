@@ -7,6 +7,8 @@
 #include "engine/tiling/polycube_cells.h"
 #include "engine/util/error.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -338,16 +338,8 @@ engine::RenderResult renderSceneGpu(const engine::SceneData& scene, const engine
   engine::RenderResult result = renderer.render(camera, plan, lights);
   engine::RenderStats& st = result.stats;
   st.time(PassKind::Raster) += setup;
-  st.totalSeconds += setup + prior.totalSeconds;
-  for (std::size_t k = 0; k < st.seconds.size(); ++k) st.seconds[k] += prior.seconds[k];
-  st.bvhBuilds += prior.bvhBuilds;
-  st.primaryBvhBuilds += prior.primaryBvhBuilds;
-  st.shProjections += prior.shProjections;
-  st.sampledLights += prior.sampledLights;
-  st.primaryRays += prior.primaryRays;
-  st.shadowRays += prior.shadowRays;
-  st.coveredPixels += prior.coveredPixels;
-  st.peakMemoryBytes = std::max(st.peakMemoryBytes, prior.peakMemoryBytes);
+  st.totalSeconds += setup;
+  st.add(prior);
   return result;
 }
 

@@ -305,24 +305,8 @@ void bindGraphics(VkCommandBuffer cmd, const GraphicsPipeline& pipeline, std::sp
   if (descriptors.size() != pipeline.bindings.size())
     fail("internal error: draw with '{}' with {} descriptors, the shaders declare {}", pipeline.name,
          descriptors.size(), pipeline.bindings.size());
-  std::vector<VkWriteDescriptorSet> writes;
-  writes.reserve(descriptors.size());
-  std::size_t i = 0;
-  for (const DescriptorInfo& d : descriptors) {
-    const ReflectedBinding& b = pipeline.bindings[i++];
-    if (b.binding != i - 1 || b.count != 1 ||
-        (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER))
-      fail("internal error: pipeline '{}' binding '{}' ({}) is not the single buffer at binding {} that bindGraphics() "
-           "binds",
-           pipeline.name, b.name, b.binding, i - 1);
-    VkWriteDescriptorSet write{};
-    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    write.dstBinding = b.binding;
-    write.descriptorCount = 1;
-    write.descriptorType = b.type;
-    write.pBufferInfo = &d.info;
-    writes.push_back(write);
-  }
+  const std::vector<VkWriteDescriptorSet> writes =
+      bufferDescriptorWrites(pipeline.name, pipeline.bindings, descriptors, "bindGraphics()");
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
   if (!writes.empty())
     pipeline.pushDescriptorSet(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.layout, 0,

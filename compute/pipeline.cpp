@@ -90,6 +90,30 @@ void destroyPipeline(const Context& context, ComputePipeline& pipeline) {
   pipeline = ComputePipeline{};
 }
 
+std::vector<VkWriteDescriptorSet> bufferDescriptorWrites(std::string_view pipelineName,
+                                                         const std::vector<ReflectedBinding>& bindings,
+                                                         std::initializer_list<DescriptorInfo> descriptors,
+                                                         std::string_view caller) {
+  std::vector<VkWriteDescriptorSet> writes;
+  writes.reserve(descriptors.size());
+  std::size_t i = 0;
+  for (const DescriptorInfo& d : descriptors) {
+    const ReflectedBinding& b = bindings[i++];
+    if (b.binding != i - 1 || b.count != 1 ||
+        (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER))
+      fail("internal error: shader '{}' binding '{}' ({}) is not the single buffer at binding {} that {} binds",
+           pipelineName, b.name, b.binding, i - 1, caller);
+    VkWriteDescriptorSet write{};
+    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    write.dstBinding = b.binding;
+    write.descriptorCount = 1;
+    write.descriptorType = b.type;
+    write.pBufferInfo = &d.info;
+    writes.push_back(write);
+  }
+  return writes;
+}
+
 void dispatch(VkCommandBuffer cmd, const ComputePipeline& pipeline, std::uint32_t threadsX, std::uint32_t threadsY,
               std::span<const std::byte> pushConstants, std::initializer_list<DescriptorInfo> descriptors) {
   const ShaderReflection& r = pipeline.reflection;
@@ -106,23 +130,8 @@ void dispatch(VkCommandBuffer cmd, const ComputePipeline& pipeline, std::uint32_
     fail("internal error: dispatch of '{}' needs {}×{} workgroups, the device allows {}×{}", pipeline.name, groupsX,
          groupsY, pipeline.maxGroupCount[0], pipeline.maxGroupCount[1]);
 
-  std::vector<VkWriteDescriptorSet> writes;
-  writes.reserve(descriptors.size());
-  std::size_t i = 0;
-  for (const DescriptorInfo& d : descriptors) {
-    const ReflectedBinding& b = r.bindings[i++];
-    if (b.binding != i - 1 || b.count != 1 ||
-        (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER))
-      fail("internal error: shader '{}' binding '{}' ({}) is not the single buffer at binding {} that dispatch() binds",
-           pipeline.name, b.name, b.binding, i - 1);
-    VkWriteDescriptorSet write{};
-    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    write.dstBinding = b.binding;
-    write.descriptorCount = 1;
-    write.descriptorType = b.type;
-    write.pBufferInfo = &d.info;
-    writes.push_back(write);
-  }
+  const std::vector<VkWriteDescriptorSet> writes =
+      bufferDescriptorWrites(pipeline.name, r.bindings, descriptors, "dispatch()");
 
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
   if (!writes.empty())

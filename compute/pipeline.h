@@ -51,6 +51,15 @@ struct DescriptorInfo {
   VkDescriptorBufferInfo info;
 };
 
+// The push-descriptor writes binding `descriptors` to `bindings` (as
+// reflected; each must be the single buffer at binding 0, 1, ... in order).
+// `caller` names the binding function in the internal error otherwise.
+// The writes point into `descriptors`: use them before it goes away.
+std::vector<VkWriteDescriptorSet> bufferDescriptorWrites(std::string_view pipelineName,
+                                                         const std::vector<ReflectedBinding>& bindings,
+                                                         std::initializer_list<DescriptorInfo> descriptors,
+                                                         std::string_view caller);
+
 // Records bind + push descriptors + push constants + vkCmdDispatch with
 // ceil(threadsX / localSize.x) × ceil(threadsY / localSize.y) workgroups.
 // Preconditions (checked): pushConstants.size() equals the shader's push-

@@ -142,19 +142,6 @@ engine::SceneLight environmentLight(const BenchScene& b) {
   return light;
 }
 
-// Adds `prior` (prepareLights' times and counters) into `stats`.
-void addStats(engine::RenderStats& stats, const engine::RenderStats& prior) {
-  for (std::size_t k = 0; k < stats.seconds.size(); ++k) stats.seconds[k] += prior.seconds[k];
-  stats.totalSeconds += prior.totalSeconds;
-  stats.bvhBuilds += prior.bvhBuilds;
-  stats.primaryBvhBuilds += prior.primaryBvhBuilds;
-  stats.shProjections += prior.shProjections;
-  stats.sampledLights += prior.sampledLights;
-  stats.primaryRays += prior.primaryRays;
-  stats.shadowRays += prior.shadowRays;
-  stats.coveredPixels += prior.coveredPixels;
-}
-
 // One renderer for many frames of one SceneData: the CPU reference, or the
 // Vulkan renderer with its context and uploads made once (not timed per frame).
 class BenchRenderer {
@@ -184,7 +171,7 @@ public:
 #ifdef BTFTILE_HAS_GPU
     if (gpu_) {
       result = renderer_->render(camera, plan, lights);
-      addStats(result.stats, stats);
+      result.stats.add(stats);
     }
 #endif
     if (!gpu_) result = engine::renderCpu(data_, plan, lights, camera, stats);

@@ -203,6 +203,19 @@ PreparedLights prepareLights(const SceneData& data, const RenderPlan& plan, Rend
   return out;
 }
 
+void RenderStats::add(const RenderStats& other) {
+  for (std::size_t k = 0; k < seconds.size(); ++k) seconds[k] += other.seconds[k];
+  totalSeconds += other.totalSeconds;
+  bvhBuilds += other.bvhBuilds;
+  primaryBvhBuilds += other.primaryBvhBuilds;
+  shProjections += other.shProjections;
+  sampledLights += other.sampledLights;
+  primaryRays += other.primaryRays;
+  shadowRays += other.shadowRays;
+  coveredPixels += other.coveredPixels;
+  peakMemoryBytes = std::max(peakMemoryBytes, other.peakMemoryBytes);
+}
+
 std::string RenderStats::summary(const RenderPlan& plan) const {
   std::string out = "render times:\n";
   for (const PlannedPass& p : plan.passes) {

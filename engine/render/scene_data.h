@@ -138,6 +138,9 @@ struct RenderStats {
 
   double& time(PassKind kind) { return seconds[static_cast<std::size_t>(kind)]; }
   double time(PassKind kind) const { return seconds[static_cast<std::size_t>(kind)]; }
+  // Adds another run's times and counters (peak memory: the larger), e.g.
+  // prepareLights' stats into a render's.
+  void add(const RenderStats& other);
   // Several lines: seconds per pass of `plan` (in plan order), counters, memory.
   std::string summary(const RenderPlan& plan) const;
 };

@@ -34,9 +34,14 @@ struct BenchSynthArgs {
   bool quick = false;    // Planar16, rank 32 only
   std::string out = "bench-out";
   std::string dirs = "ubo2003";
+  // Knob sweeps on the first preset and bands (Planar16 four-step, the other
+  // settings at their defaults): search ranks, and refinement thresholds
+  // (max texel error, × the exemplar's neighbour difference) at rank 32.
+  std::vector<int> sweepRanks;
+  std::vector<double> sweepTexelErrors;
 };
 // Per preset × bands: four-step and diamond (plane; cube for Surface96),
-// per-step times, rank 0 vs 32. Presets must be names ("all" is expanded by
+// per-step times, rank 0 vs 32; plus the knob sweeps of BenchSynthArgs. Presets must be names ("all" is expanded by
 // the CLI). bench_synth.cpp.
 Table benchSynthTable(const BenchSynthArgs& args, bool quiet);
 

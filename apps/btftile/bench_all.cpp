@@ -41,6 +41,13 @@ std::string vulkanDeviceName() {
 bool isInt(const nlohmann::json& row, const char* key, long long value) {
   return row.contains(key) && row[key].is_number_integer() && row[key].get<long long>() == value;
 }
+bool isNumber(const nlohmann::json& row, const char* key, double value) {
+  return row.contains(key) && row[key].is_number() && row[key].get<double>() == value;
+}
+// A synth row with the default search rank and refinement threshold (not a knob sweep).
+bool atDefaults(const nlohmann::json& row) {
+  return isInt(row, "search_rank", 32) && isNumber(row, "max_texel_error", 1.0);
+}
 bool isText(const nlohmann::json& row, const char* key, const char* value) {
   return row.contains(key) && row[key].is_string() && row[key].get<std::string>() == value;
 }
@@ -141,6 +148,8 @@ StageReport synthStage(const BenchAllArgs& args, bool quiet) {
   // Rank-0 (full-dimension) search costs minutes per set: `btftile bench synth`
   // measures it; the report keeps to rank 32 so the full run stays under 30 min.
   synth.quick = true;
+  synth.sweepRanks = args.quick ? std::vector<int>{8, 16} : std::vector<int>{8, 16, 64};
+  synth.sweepTexelErrors = {0.5, 2};
   Table table = benchSynthTable(synth, quiet);
   StageReport stage{.stage = "synth", .table = std::move(table)};
   stage.about = fmt::format(
@@ -154,11 +163,30 @@ StageReport synthStage(const BenchAllArgs& args, bool quiet) {
   stage.charts.push_back({"synth_methods", "Tile synthesis: four-step vs diamond (Planar16)", "total_s",
                           "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)", "preset",
                           "method", true, false,
-                          [](const nlohmann::json& r) { return isText(r, "set", "Planar16"); },
+                          [](const nlohmann::json& r) { return isText(r, "set", "Planar16") && atDefaults(r); },
                           [](const nlohmann::json& r) {
                             return isText(r, "method", "four-step") && isInt(r, "search_rank", 32);
                           },
                           true});
+  const std::string first = synth.presets.front();
+  auto fourStepOfFirst = [first](const nlohmann::json& r) {
+    return isText(r, "preset", first.c_str()) && isText(r, "set", "Planar16") && isText(r, "method", "four-step");
+  };
+  stage.charts.push_back({"synth_rank", fmt::format("Tile synthesis ({}): PCA rank of the candidate search", first),
+                          "total_s", "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)",
+                          "", "search_rank", true, false,
+                          [fourStepOfFirst](const nlohmann::json& r) {
+                            return fourStepOfFirst(r) && isNumber(r, "max_texel_error", 1.0);
+                          },
+                          [](const nlohmann::json& r) { return isInt(r, "search_rank", 32); }, false, true});
+  stage.charts.push_back({"synth_threshold",
+                          fmt::format("Tile synthesis ({}): refinement threshold (max texel error)", first), "total_s",
+                          "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)", "",
+                          "max_texel_error", true, false,
+                          [fourStepOfFirst](const nlohmann::json& r) {
+                            return fourStepOfFirst(r) && isInt(r, "search_rank", 32);
+                          },
+                          [](const nlohmann::json& r) { return isNumber(r, "max_texel_error", 1.0); }, false, true});
   stage.seconds = clock.seconds();
   return stage;
 }

@@ -48,6 +48,7 @@ struct Variant {
   engine::TileSet set;
   std::string method;
   int rank;
+  double maxTexelError = engine::TileSynthesisOptions{}.maxTexelError;
 };
 
 // The variants measured per (preset, bands): both methods on the plane at
@@ -63,18 +64,34 @@ std::vector<Variant> variants(bool quick) {
   return v;
 }
 
+// The knob sweeps (first preset and bands only), skipping the defaults that
+// variants() measures already.
+std::vector<Variant> sweepVariants(const BenchSynthArgs& args) {
+  const Variant base{engine::TileSet::Planar16, "four-step", 32};
+  std::vector<Variant> v;
+  for (int rank : args.sweepRanks)
+    if (rank != base.rank && !(rank == 0 && !args.quick)) v.push_back({base.set, base.method, rank});
+  for (double error : args.sweepTexelErrors)
+    if (error != base.maxTexelError) v.push_back({base.set, base.method, base.rank, error});
+  return v;
+}
+
 }  // namespace
 
 Table benchSynthTable(const BenchSynthArgs& args, bool quiet) {
   const std::filesystem::path out(args.out);
   std::filesystem::create_directories(out);
   const engine::DirectionSet dirs = engine::DirectionSet::byName(args.dirs);
-  Table table({"preset", "size", "bands", "set", "method", "search_rank", "tile_size", "edge_height", "edge_ratio",
+  Table table({"preset", "size", "bands", "set", "method", "search_rank", "max_texel_error", "tile_size", "edge_height",
+               "edge_ratio",
                "seam_ratio", "worst_edge_ratio", "cube_edge_ratio", "cube_seam_ratio", "corners_s", "edges_s",
                "frames_s", "interiors_s", "total_s", "rank0_speedup", "seam_ratio_minus_rank0"});
-  const std::vector<Variant> all = variants(args.quick);
+  const std::vector<Variant> sweeps = sweepVariants(args);
   for (const std::string& preset : args.presets)
     for (int bands : args.bands) {
+      std::vector<Variant> all = variants(args.quick);
+      if (preset == args.presets.front() && bands == args.bands.front())
+        all.insert(all.end(), sweeps.begin(), sweeps.end());
       if (!quiet) fmt::print(stderr, "bench synth: {} at {} bands\n", preset, bands);
       const engine::RotatedExemplars exemplars = benchExemplar(out, preset, args.size, bands, dirs);
       struct Measured {
@@ -88,6 +105,7 @@ Table benchSynthTable(const BenchSynthArgs& args, bool quiet) {
         o.set = v.set;
         o.method = v.method;
         o.searchRank = v.rank;
+        o.maxTexelError = v.maxTexelError;
         o.tileSize = args.tileSize;
         o.edgeHeight = args.edgeHeight;
         o.patchSize = std::min(o.patchSize, args.tileSize);
@@ -96,15 +114,16 @@ Table benchSynthTable(const BenchSynthArgs& args, bool quiet) {
         measured.push_back({v, engine::measureSeams(tiles, exemplars), tiles.times});
         const engine::SeamMetrics& m = measured.back().metrics;
         if (!quiet)
-          fmt::print(stderr, "bench synth: {} {} bands {} {} rank {}: edge {:.3f} seam {:.3f} in {:.1f} s\n", preset,
-                     bands, engine::tileSetName(v.set), v.method, v.rank, m.planar.edgeRatio, m.planar.seamRatio,
-                     tiles.times.total());
+          fmt::print(stderr, "bench synth: {} {} bands {} {} rank {} max texel error {}: edge {:.3f} seam {:.3f} in {:.1f} s\n",
+                     preset, bands, engine::tileSetName(v.set), v.method, v.rank, v.maxTexelError, m.planar.edgeRatio,
+                     m.planar.seamRatio, tiles.times.total());
       }
       // Planar four-step at rank 0 (when measured): the speed-up of rank 32
       // and its change in seam ratio, on the planar four-step rank-32 row.
       const Measured* rank0 = nullptr;
       for (const Measured& r : measured)
-        if (r.variant.set == engine::TileSet::Planar16 && r.variant.method == "four-step" && r.variant.rank == 0)
+        if (r.variant.set == engine::TileSet::Planar16 && r.variant.method == "four-step" && r.variant.rank == 0 &&
+            r.variant.maxTexelError == engine::TileSynthesisOptions{}.maxTexelError)
           rank0 = &r;
       for (const Measured& r : measured) {
         const Variant& v = r.variant;
@@ -114,7 +133,7 @@ Table benchSynthTable(const BenchSynthArgs& args, bool quiet) {
         const double seamChange = compare ? m.planar.seamRatio - rank0->metrics.planar.seamRatio : 0.0;
         table.addRow({preset, static_cast<long long>(args.size), static_cast<long long>(bands),
                       std::string(engine::tileSetName(v.set)), v.method, static_cast<long long>(v.rank),
-                      static_cast<long long>(args.tileSize), static_cast<long long>(args.edgeHeight),
+                      v.maxTexelError, static_cast<long long>(args.tileSize), static_cast<long long>(args.edgeHeight),
                       m.planar.edgeRatio, m.planar.seamRatio, m.planar.worstEdgeRatio,
                       m.surface ? m.surface->edgeRatio : 0.0, m.surface ? m.surface->seamRatio : 0.0,
                       r.times.corners, r.times.edges, r.times.frames, r.times.interiors, r.times.total(), speedup,
@@ -166,6 +185,14 @@ void addBenchSynth(CLI::App& bench, const GlobalOptions& global, Action& action)
   cmd->add_option("--edge-height", args->edgeHeight, "Edge height h (texels)")->capture_default_str();
   cmd->add_option("--dirs", args->dirs, "Direction set")->capture_default_str();
   cmd->add_flag("--quick", args->quick, "Planar16 at rank 32 only (no rank 0, no Surface96)");
+  cmd->add_option("--sweep-ranks", args->sweepRanks,
+                  "Also the four-step Planar16 set of the first preset at these search ranks (e.g. 8,16,64)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--sweep-texel-errors", args->sweepTexelErrors,
+                  "... and at these refinement thresholds (max texel error × the exemplar's neighbour difference)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--out", args->out, "Folder for synth.csv / synth.json")->capture_default_str();
   cmd->callback([args, &global, &action] {
     action = [args, &global] {

@@ -40,8 +40,15 @@ if [[ ${#missing[@]} -gt 0 ]]; then
 fi
 
 build_type=Release
-[[ $sanitize == ON ]] && build_type=RelWithDebInfo
+config=()
+if [[ $sanitize == ON ]]; then
+  # The sanitizer tree runs only the cpu tests: it leaves out the Vulkan layer
+  # (btftile's GPU paths, viewer, GPU tests) and keeps line tables only (-g1,
+  # enough for the sanitizers' stack traces), which halves its build time.
+  build_type=RelWithDebInfo
+  config=(-DBTFTILE_GPU=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG")
+fi
 if [[ ! -f "$build_dir/build.ninja" ]]; then
-  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DBTFTILE_SANITIZE=$sanitize
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DBTFTILE_SANITIZE=$sanitize "${config[@]}"
 fi
 cmake --build "$build_dir" ${targets[@]+--target "${targets[@]}"}

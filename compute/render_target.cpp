@@ -81,6 +81,12 @@ void destroyImage2D(const Context& context, Image2D& image) {
 void transitionImage(VkCommandBuffer cmd, const Image2D& image, VkImageLayout from, VkImageLayout to,
                      VkPipelineStageFlags srcStage, VkAccessFlags srcAccess, VkPipelineStageFlags dstStage,
                      VkAccessFlags dstAccess) {
+  transitionImage(cmd, image.image, image.aspect, from, to, srcStage, srcAccess, dstStage, dstAccess);
+}
+
+void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                     VkImageLayout to, VkPipelineStageFlags srcStage, VkAccessFlags srcAccess,
+                     VkPipelineStageFlags dstStage, VkAccessFlags dstAccess) {
   VkImageMemoryBarrier barrier{};
   barrier.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER;
   barrier.srcAccessMask = srcAccess;
@@ -89,8 +95,8 @@ void transitionImage(VkCommandBuffer cmd, const Image2D& image, VkImageLayout fr
   barrier.newLayout = to;
   barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  barrier.image = image.image;
-  barrier.subresourceRange = {image.aspect, 0, 1, 0, 1};
+  barrier.image = image;
+  barrier.subresourceRange = {aspect, 0, 1, 0, 1};
   vkCmdPipelineBarrier(cmd, srcStage, dstStage, 0, 0, nullptr, 0, nullptr, 1, &barrier);
 }
 

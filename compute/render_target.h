@@ -35,6 +35,10 @@ void destroyImage2D(const Context& context, Image2D& image);  // no-op for an em
 void transitionImage(VkCommandBuffer cmd, const Image2D& image, VkImageLayout from, VkImageLayout to,
                      VkPipelineStageFlags srcStage, VkAccessFlags srcAccess, VkPipelineStageFlags dstStage,
                      VkAccessFlags dstAccess);
+// The same for any image with one mip and one layer (e.g. a swapchain image).
+void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                     VkImageLayout to, VkPipelineStageFlags srcStage, VkAccessFlags srcAccess,
+                     VkPipelineStageFlags dstStage, VkAccessFlags dstAccess);
 
 // Records a copy of the whole image (in TRANSFER_SRC_OPTIMAL layout) into
 // `buffer` at offset 0, tightly packed rows. Precondition: buffer.size >=

@@ -164,20 +164,16 @@ struct GpuRenderer::Impl {
       const Eigen::Vector3d origin = engine::shadowOrigin(point, sceneRadius);
       std::uint32_t* out = mask.data() + static_cast<std::size_t>(p) * idx(words);
       int bit = 0;
-      auto cast = [&](Eigen::Vector3d direction, bool toPoint) {
-        double tMax = std::numeric_limits<double>::infinity();
-        if (toPoint) {
-          tMax = direction.norm() * (1 - 1e-6);
-          direction /= direction.norm();
-        }
-        if (normal.dot(direction) > 0) {
+      auto cast = [&](const Eigen::Vector3d& target, bool toPoint) {
+        const engine::ShadowRay ray = engine::shadowRay(origin, normal, toPoint, target);
+        if (ray.cast) {
           ++rays;
-          if (!shadowCaster->occluded(origin, direction, 0, tMax)) out[bit / 32] |= 1u << (bit % 32);
+          if (!shadowCaster->occluded(origin, ray.direction, 0, ray.tMax)) out[bit / 32] |= 1u << (bit % 32);
         }
         ++bit;
       };
       for (const engine::PreparedLocalLight& l : lights.local)
-        if (l.shadows) cast(l.point ? Eigen::Vector3d(l.position - origin) : l.direction, l.point);
+        if (l.shadows) cast(l.point ? l.position : l.direction, l.point);
       for (const engine::PreparedSampledEnvironment& env : lights.sampledEnvironments)
         for (const engine::DirectionalLight& l : env.lights) cast(l.direction, false);
     }

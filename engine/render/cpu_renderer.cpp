@@ -79,6 +79,18 @@ Eigen::Vector3d shadowOrigin(const SurfacePoint& point, double radius) {
   return point.position + kShadowBias * radius * point.normal();
 }
 
+ShadowRay shadowRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& normal, bool pointLight,
+                    const Eigen::Vector3d& target) {
+  ShadowRay ray{target, INFINITY, false};
+  if (pointLight) {
+    ray.direction = target - origin;
+    ray.tMax = ray.direction.norm() * (1 - 1e-6);
+    ray.direction /= ray.direction.norm();
+  }
+  ray.cast = normal.dot(ray.direction) > 0;
+  return ray;
+}
+
 GBuffer castPrimaryRays(const SceneData& data, const RayCaster& caster, const CameraView& camera, int stride,
                         RenderStats& stats) {
   BTF_CHECK(stride >= 1);
@@ -166,16 +178,11 @@ RenderResult renderCpu(const SceneData& data, const RenderPlan& plan, const Prep
         const SurfacePoint& sp = g.pixels[p].point;
         const Eigen::Vector3d origin = shadowOrigin(sp, radius);
         for (std::size_t s = 0; s < nSlots; ++s) {
-          Eigen::Vector3d dir = slots[s].direction;
-          double tMax = INFINITY;
-          if (slots[s].point) {
-            dir = slots[s].position - origin;
-            tMax = dir.norm() * (1 - 1e-6);
-            dir /= dir.norm();
-          }
-          if ((sp.worldToTile.row(2) * dir)(0) <= 0) continue;  // below the horizon: f = 0, no ray
+          const ShadowRay ray =
+              shadowRay(origin, sp.normal(), slots[s].point, slots[s].point ? slots[s].position : slots[s].direction);
+          if (!ray.cast) continue;
           ++rays;
-          visibility[p * nSlots + s] = caster.occluded(origin, dir, 0, tMax) ? 0 : 1;
+          visibility[p * nSlots + s] = caster.occluded(origin, ray.direction, 0, ray.tMax) ? 0 : 1;
         }
       }
       progress.advance();

@@ -61,6 +61,16 @@ GBuffer castPrimaryRays(const SceneData& data, const RayCaster& caster, const Ca
 double sceneRadius(const SceneData& data);
 // Shadow ray origin for a surface point: p + kShadowBias·radius·n.
 Eigen::Vector3d shadowOrigin(const SurfacePoint& point, double radius);
+// The shadow ray from `origin` (shadowOrigin) towards a point light at
+// `target` (tMax just short of it) or along the direction `target`; `cast` is
+// false when the light is below the horizon of `normal` (f = 0: no ray).
+struct ShadowRay {
+  Eigen::Vector3d direction;  // unit
+  double tMax = 0;
+  bool cast = false;
+};
+ShadowRay shadowRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& normal, bool pointLight,
+                    const Eigen::Vector3d& target);
 
 struct CpuRenderOptions {
   bool quiet = true;  // no progress lines

@@ -8,6 +8,10 @@
 
 namespace btf::engine {
 
+void BtfSource::readRange(std::uint64_t, std::uint64_t, float*) const {
+  fail("{}: reads whole rows only (no range reads)", description());
+}
+
 std::unique_ptr<BtfSource> openBtf(const std::filesystem::path& path, std::uint64_t memoryBudget) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail("cannot open {}: no such file or folder", path.string());

@@ -34,6 +34,15 @@ public:
   // and problem on truncated data or NaN/Inf samples.
   virtual void readRows(int y0, int y1, float* out) const = 0;
 
+  // Whether readRange works: sources that can read any run of the readRows
+  // stream cheaply (one seek), so a consumer may read a few texel-channels at
+  // a time into cache-sized buffers instead of whole row blocks.
+  virtual bool readsRanges() const { return false; }
+  // Floats [first, first + count) of the readRows stream of ALL rows (row y
+  // starts at y · floatsPerRow()), same errors as readRows. Thread-safe.
+  // Precondition: readsRanges().
+  virtual void readRange(std::uint64_t first, std::uint64_t count, float* out) const;
+
   // One line for reports: "raw container wrinkles.btfraw (8-bit sRGB, 64×64, 81×81)".
   virtual std::string description() const = 0;
   // The generator model, when the data came from `btftile gen` (ground truth at

@@ -275,7 +275,11 @@ std::unique_ptr<RawBtfSource> RawBtfSource::open(const std::filesystem::path& pa
 
 void RawBtfSource::readRows(int y0, int y1, float* out) const {
   BTF_CHECK(0 <= y0 && y0 <= y1 && y1 <= height_);
-  const std::uint64_t n = floatsPerRow() * static_cast<std::uint64_t>(y1 - y0);
+  readRange(floatsPerRow() * static_cast<std::uint64_t>(y0), floatsPerRow() * static_cast<std::uint64_t>(y1 - y0), out);
+}
+
+void RawBtfSource::readRange(std::uint64_t first, std::uint64_t n, float* out) const {
+  BTF_CHECK(first + n <= floatsPerRow() * static_cast<std::uint64_t>(height_));
   const std::uint64_t bytesPer = static_cast<std::uint64_t>(sampleBytes(type_));
   // f32 lands in `out` directly; narrower samples are read into the tail of
   // `out` (they take fewer bytes) and expanded front to back, so no extra buffer.
@@ -283,12 +287,17 @@ void RawBtfSource::readRows(int y0, int y1, float* out) const {
   std::uint8_t* raw = base + n * sizeof(float) - n * bytesPer;
   std::uint64_t done = 0;
   const std::uint64_t total = n * bytesPer;
-  const std::uint64_t offset = dataOffset_ + static_cast<std::uint64_t>(y0) * floatsPerRow() * bytesPer;
+  const std::uint64_t offset = dataOffset_ + first * bytesPer;
+  const std::uint64_t perTexel = 3 * views_.size() * lights_.size();
+  auto texelName = [&](std::uint64_t i) {
+    const std::uint64_t texel = (first + i) / perTexel;
+    return fmt::format("({}, {})", texel % static_cast<std::uint64_t>(width_), texel / static_cast<std::uint64_t>(width_));
+  };
   while (done < total) {
     const std::uint64_t chunk = std::min<std::uint64_t>(total - done, 1ull << 30);
     const ssize_t got = ::pread(fd_, raw + done, chunk, static_cast<off_t>(offset + done));
     if (got < 0) fail("cannot read {}: {}", path_.string(), std::strerror(errno));
-    if (got == 0) fail("file {}: truncated while reading rows {}..{}", path_.string(), y0, y1 - 1);
+    if (got == 0) fail("file {}: truncated while reading texel {}", path_.string(), texelName(done / bytesPer));
     done += static_cast<std::uint64_t>(got);
   }
   switch (type_) {
@@ -315,11 +324,8 @@ void RawBtfSource::readRows(int y0, int y1, float* out) const {
       break;
   }
   for (std::uint64_t i = 0; i < n; ++i)
-    if (!std::isfinite(out[i])) {
-      const std::uint64_t texel = i / (3 * views_.size() * lights_.size());
-      fail("file {}: sample at texel ({}, {}) is {} (NaN/Inf in the data)", path_.string(),
-           texel % static_cast<std::uint64_t>(width_), y0 + static_cast<int>(texel / static_cast<std::uint64_t>(width_)), out[i]);
-    }
+    if (!std::isfinite(out[i]))
+      fail("file {}: sample at texel {} is {} (NaN/Inf in the data)", path_.string(), texelName(i), out[i]);
 }
 
 std::string RawBtfSource::description() const {

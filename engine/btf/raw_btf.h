@@ -79,6 +79,8 @@ public:
   const DirectionSet& lights() const override { return lights_; }
   const DirectionSet& views() const override { return views_; }
   void readRows(int y0, int y1, float* out) const override;
+  bool readsRanges() const override { return true; }
+  void readRange(std::uint64_t first, std::uint64_t count, float* out) const override;
   std::string description() const override;
   std::shared_ptr<const SyntheticBtf> synthetic() const override;
   nlohmann::json info() const override;

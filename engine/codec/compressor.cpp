@@ -65,33 +65,51 @@ CompressReport compressBtf(const BtfSource& source, const std::filesystem::path&
   const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
   CoefficientStore store(coefficientsPerRow, height, storeInMemory, folder);
   const std::uint64_t samplesPerRow = source.floatsPerRow();
-  // input floats (+ as much again for a reader's staging), the projection's
-  // scratch, the coefficients.
+  // Streamed (the CPU fit on a source that reads ranges): each fit task reads
+  // its few texel-channels itself, so rows need only their coefficients.
+  // Otherwise input floats (+ as much again for a reader's staging), the
+  // projection's scratch, the coefficients.
+  const bool streamed = DoubleProjection::fuses(backend) && source.readsRanges();
   const std::uint64_t bytesPerRow =
-      (2 * samplesPerRow + projection.scratchPerChannel() * width * channels + coefficientsPerRow) * sizeof(float);
+      streamed ? coefficientsPerRow * sizeof(float)
+               : (2 * samplesPerRow + projection.scratchPerChannel() * width * channels + coefficientsPerRow) *
+                     sizeof(float);
   const std::uint64_t rowBudget = budget - storeInMemory;
   if (rowBudget < bytesPerRow)
     fail("--mem {} is too small for {}: one texel row needs {} (plus {} overhead)", formatBytes(options.memoryBudget),
          report.source, formatBytes(bytesPerRow), formatBytes(kFixedOverhead + storeInMemory));
-  const int blockRows = static_cast<int>(std::clamp<std::uint64_t>(rowBudget / bytesPerRow, 1, height));
+  // Streamed blocks are bounded by the progress steps only (~16 per run).
+  const std::uint64_t rowCap = streamed ? std::max(1, height / 16) : height;
+  const int blockRows = static_cast<int>(std::clamp<std::uint64_t>(rowBudget / bytesPerRow, 1, rowCap));
   report.blockRows = blockRows;
 
-  std::vector<float> samples(samplesPerRow * blockRows);
+  std::vector<float> samples(streamed ? 0 : samplesPerRow * blockRows);
   std::vector<float> scratch;
   std::vector<float> coefficients(coefficientsPerRow * blockRows);
   ProjectionTimes times;
   LayerRange range(layers);
+  const std::uint64_t perTexelChannel = samplesPerRow / (static_cast<std::uint64_t>(width) * channels);
 
   Progress progress("compress", static_cast<std::uint64_t>(height), options.quiet);
   for (int y0 = 0; y0 < height; y0 += blockRows) {
     const int rows = std::min(blockRows, height - y0);
     const std::int64_t texelChannels = static_cast<std::int64_t>(rows) * width * channels;
+    if (streamed) {
+      const std::uint64_t first = static_cast<std::uint64_t>(y0) * samplesPerRow;
+      const SampleReader read = [&](std::int64_t b0, std::int64_t count, float* out) {
+        source.readRange(first + static_cast<std::uint64_t>(b0) * perTexelChannel,
+                         static_cast<std::uint64_t>(count) * perTexelChannel, out);
+      };
+      projection.projectStreamed(read, texelChannels, coefficients.data(), &times, &report.lightStats,
+                                 &report.viewStats);
+    } else {
+      Stopwatch step;
+      source.readRows(y0, y0 + rows, samples.data());
+      report.secondsRead += step.seconds();
+      projection.project(samples.data(), texelChannels, coefficients.data(), backend, scratch, &times,
+                         &report.lightStats, &report.viewStats);
+    }
     Stopwatch step;
-    source.readRows(y0, y0 + rows, samples.data());
-    report.secondsRead += step.seconds();
-    projection.project(samples.data(), texelChannels, coefficients.data(), backend, scratch, &times,
-                       &report.lightStats, &report.viewStats);
-    step.reset();
     const std::span<const float> block(coefficients.data(), coefficientsPerRow * rows);
     range.update(block);
     store.writeRows(y0, rows, block);
@@ -102,6 +120,7 @@ CompressReport compressBtf(const BtfSource& source, const std::filesystem::path&
   report.secondsLightFit = times.lightFit;
   report.secondsViewFit = times.viewFit;
   report.secondsReorder += times.reorder;
+  report.secondsRead += times.read;
   // The buffers of the fit pass are not needed any more.
   std::vector<float>().swap(samples);
   std::vector<float>().swap(scratch);

@@ -2,6 +2,9 @@
 
 #include "engine/util/resources.h"
 
+#include <atomic>
+#include <exception>
+
 namespace btf::engine {
 
 DoubleProjection::DoubleProjection(int lightBands, int viewBands, const DirectionSet& lights,
@@ -30,8 +33,8 @@ void DoubleProjection::project(const float* samples, std::int64_t texelChannels,
                                FitStats* viewStats) const {
   ProjectionTimes local;
   ProjectionTimes& t = times ? *times : local;
-  if (dynamic_cast<CpuFitBackend*>(&backend)) {
-    projectFused(samples, texelChannels, out, t, lightStats, viewStats);
+  if (fuses(backend)) {
+    projectFused(samples, nullptr, texelChannels, out, t, lightStats, viewStats);
     return;
   }
   Stopwatch clock;
@@ -53,26 +56,57 @@ void DoubleProjection::project(const float* samples, std::int64_t texelChannels,
   t.viewFit += clock.seconds();
 }
 
-void DoubleProjection::projectFused(const float* samples, std::int64_t texelChannels, float* out,
-                                    ProjectionTimes& times, FitStats* lightStats, FitStats* viewStats) const {
+bool DoubleProjection::fuses(const FitBackend& backend) {
+  return dynamic_cast<const CpuFitBackend*>(&backend) != nullptr;
+}
+
+void DoubleProjection::projectStreamed(const SampleReader& read, std::int64_t texelChannels, float* out,
+                                       ProjectionTimes* times, FitStats* lightStats, FitStats* viewStats) const {
+  ProjectionTimes local;
+  projectFused(nullptr, &read, texelChannels, out, times ? *times : local, lightStats, viewStats);
+}
+
+void DoubleProjection::projectFused(const float* samples, const SampleReader* read, std::int64_t texelChannels,
+                                    float* out, ProjectionTimes& times, FitStats* lightStats,
+                                    FitStats* viewStats) const {
   const int kl = light_.coefficients();
   const int numViews = views(), numLights = lights();
   const std::int64_t block = static_cast<std::int64_t>(kl) * numViews;
   const std::int64_t tasks = (texelChannels + kFusedTexelChannels - 1) / kFusedTexelChannels;
   std::vector<FitStats> light(static_cast<std::size_t>(tasks)), view(static_cast<std::size_t>(tasks));
-  double seconds[3] = {};  // light fit, reorder, view fit, summed over threads
+  double seconds[4] = {};  // light fit, reorder, view fit, read, summed over threads
+  const std::int64_t columns = static_cast<std::int64_t>(numViews) * numLights;
+  // A reader's btf::Error must not leave the parallel region (std::terminate):
+  // the first one is kept, the remaining tasks are skipped, then it is rethrown.
+  std::exception_ptr readError;
+  std::atomic<bool> failed{false};
   Stopwatch wall;
 #pragma omp parallel
   {
     std::vector<float> lightCoeffs(static_cast<std::size_t>(kFusedTexelChannels * block));
-    std::vector<float> reordered(lightCoeffs.size()), fitScratch;
-    double mine[3] = {};
+    std::vector<float> reordered(lightCoeffs.size()), fitScratch, input;
+    if (!samples) input.resize(static_cast<std::size_t>(kFusedTexelChannels * columns));
+    double mine[4] = {};
 #pragma omp for schedule(dynamic, 1)
     for (std::int64_t task = 0; task < tasks; ++task) {
       const std::int64_t b0 = task * kFusedTexelChannels;
       const std::int64_t count = std::min(kFusedTexelChannels, texelChannels - b0);
       Stopwatch clock;
-      light_.fitSequential(samples + b0 * numViews * numLights, count * numViews, lightCoeffs.data(),
+      const float* in = samples ? samples + b0 * columns : input.data();
+      if (!samples) {
+        if (failed.load(std::memory_order_relaxed)) continue;
+        try {
+          (*read)(b0, count, input.data());
+        } catch (...) {
+#pragma omp critical(btf_double_projection_error)
+          if (!readError) readError = std::current_exception();
+          failed = true;
+          continue;
+        }
+        mine[3] += clock.seconds();
+        clock.reset();
+      }
+      light_.fitSequential(in, count * numViews, lightCoeffs.data(),
                            light[static_cast<std::size_t>(task)], fitScratch);
       mine[0] += clock.seconds();
       clock.reset();
@@ -85,15 +119,17 @@ void DoubleProjection::projectFused(const float* samples, std::int64_t texelChan
       mine[2] += clock.seconds();
     }
 #pragma omp critical(btf_double_projection_times)
-    for (int i = 0; i < 3; ++i) seconds[i] += mine[i];
+    for (int i = 0; i < 4; ++i) seconds[i] += mine[i];
   }
+  if (readError) std::rethrow_exception(readError);
   // The steps interleave on every thread: split the wall time in proportion
   // to the time the threads spent in each.
-  const double elapsed = wall.seconds(), busy = seconds[0] + seconds[1] + seconds[2];
+  const double elapsed = wall.seconds(), busy = seconds[0] + seconds[1] + seconds[2] + seconds[3];
   const double share = busy > 0 ? elapsed / busy : 0.0;
   times.lightFit += seconds[0] * share;
   times.reorder += seconds[1] * share;
   times.viewFit += seconds[2] * share;
+  times.read += seconds[3] * share;
   for (std::size_t task = 0; task < light.size(); ++task) {
     if (lightStats) lightStats->merge(light[task]);
     if (viewStats) viewStats->merge(view[task]);

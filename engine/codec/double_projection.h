@@ -8,13 +8,19 @@
 #include "engine/sh/fit.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace btf::engine {
 
 struct ProjectionTimes {
   double lightFit = 0, reorder = 0, viewFit = 0;  // seconds, accumulated
+  double read = 0;  // seconds reading input inside projectStreamed, accumulated
 };
+
+// Reads texel-channels [first, first + count) of a block, V·L floats each in
+// BtfSource::readRows order, into `out`. Called from several threads at once.
+using SampleReader = std::function<void(std::int64_t first, std::int64_t count, float* out)>;
 
 class DoubleProjection {
 public:
@@ -37,11 +43,23 @@ public:
                std::vector<float>& scratch, ProjectionTimes* times = nullptr, FitStats* lightStats = nullptr,
                FitStats* viewStats = nullptr) const;
 
+  // Whether project() takes the fused CPU path for this backend (the one
+  // projectStreamed runs).
+  static bool fuses(const FitBackend& backend);
+  // The fused CPU path with its input read task by task through `read`, into
+  // per-thread buffers of a few texel-channels: the samples go from the reader
+  // to the fit through the core's cache, never through a row block in DRAM
+  // (the light fit's product is then arithmetic-bound). Same bytes as project().
+  void projectStreamed(const SampleReader& read, std::int64_t texelChannels, float* out,
+                       ProjectionTimes* times = nullptr, FitStats* lightStats = nullptr,
+                       FitStats* viewStats = nullptr) const;
+
 private:
   // The CPU path: per task of a few texel-channels, light fit, reorder and view
-  // fit on one thread, so the intermediates stay in cache (same bytes).
-  void projectFused(const float* samples, std::int64_t texelChannels, float* out, ProjectionTimes& times,
-                    FitStats* lightStats, FitStats* viewStats) const;
+  // fit on one thread, so the intermediates stay in cache (same bytes). Input
+  // from `samples`, or through `read` when samples is null.
+  void projectFused(const float* samples, const SampleReader* read, std::int64_t texelChannels, float* out,
+                    ProjectionTimes& times, FitStats* lightStats, FitStats* viewStats) const;
 
   ShFitter<float> light_;
   ShFitter<float> view_;

@@ -1,5 +1,6 @@
 // Compression end to end on small synthetic BTFs: accuracy at training and
 // held-out directions, streaming in row blocks, determinism, file errors.
+#include "engine/btf/raw_btf.h"
 #include "engine/btf/synthetic.h"
 #include "engine/codec/coefficient_store.h"
 #include "engine/codec/compressor.h"
@@ -93,6 +94,55 @@ TEST(Compress, SmallMemoryBudgetGivesTheSameBytes) {
   // And a second run gives the same bytes again (determinism).
   compressBtf(source, dir / "c.shbtf", wide, cpu);
   EXPECT_TRUE(readBytes(dir / "a.shbtf") == readBytes(dir / "c.shbtf")) << "two runs differ";
+}
+
+// A source that forwards to another but reads whole rows only (the row-block
+// path), or fails its range reads from texel-channel `failAt` on.
+class RowsOnly final : public BtfSource {
+public:
+  RowsOnly(const BtfSource& inner, bool ranges, std::uint64_t failAt = ~0ull)
+      : inner_(inner), ranges_(ranges), failAt_(failAt) {}
+  int width() const override { return inner_.width(); }
+  int height() const override { return inner_.height(); }
+  const DirectionSet& lights() const override { return inner_.lights(); }
+  const DirectionSet& views() const override { return inner_.views(); }
+  void readRows(int y0, int y1, float* out) const override { inner_.readRows(y0, y1, out); }
+  bool readsRanges() const override { return ranges_; }
+  void readRange(std::uint64_t first, std::uint64_t count, float* out) const override {
+    if (first + count > failAt_ * 81 * 81) fail("test source: read error at float {}", first);
+    inner_.readRange(first, count, out);
+  }
+  std::string description() const override { return inner_.description(); }
+  std::shared_ptr<const SyntheticBtf> synthetic() const override { return inner_.synthetic(); }
+  nlohmann::json info() const override { return inner_.info(); }
+
+private:
+  const BtfSource& inner_;
+  bool ranges_;
+  std::uint64_t failAt_;
+};
+
+TEST(Compress, StreamedRangeReadsGiveTheSameBytesAsRowBlocks) {
+  const auto dir = tempDir();
+  writeRawBtf(dir / "s.btfraw", smallSource("wrinkles", 8), SampleType::U8, nullptr);
+  const auto raw = RawBtfSource::open(dir / "s.btfraw");
+  ASSERT_TRUE(raw->readsRanges());
+  CpuFitBackend cpu;
+  const CompressReport streamed = compressBtf(*raw, dir / "streamed.shbtf", quietOptions(5), cpu);
+  const CompressReport rows = compressBtf(RowsOnly(*raw, false), dir / "rows.shbtf", quietOptions(5), cpu);
+  EXPECT_TRUE(readBytes(dir / "streamed.shbtf") == readBytes(dir / "rows.shbtf")) << "streaming changed the bytes";
+  EXPECT_EQ(streamed.lightStats.functions, rows.lightStats.functions);
+  EXPECT_DOUBLE_EQ(streamed.viewStats.maxNormRatio, rows.viewStats.maxNormRatio);
+  EXPECT_GT(streamed.secondsRead, 0);
+
+  // A read error inside the parallel fit comes back as the reader's btf::Error.
+  try {
+    compressBtf(RowsOnly(*raw, true, 100), dir / "failed.shbtf", quietOptions(3), cpu);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("read error"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "failed.shbtf"));
 }
 
 TEST(Compress, TooSmallBudgetIsAClearError) {

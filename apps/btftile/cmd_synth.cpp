@@ -7,6 +7,7 @@
 #include "engine/synth/btftiles_file.h"
 #include "engine/synth/error_map_backend.h"
 #include "engine/synth/seam_metrics.h"
+#include "engine/synth/synthesis_constraints.h"
 #include "engine/synth/tile_synthesis.h"
 #include "engine/util/error.h"
 #include "engine/util/resources.h"
@@ -64,9 +65,8 @@ std::unique_ptr<Backend> openBackend(const std::string& gpu, bool quiet) {
 #endif
 }
 
-}  // namespace
-
-void runSynth(const SynthArgs& args, const GlobalOptions& global) {
+// runSynth with a constraints file (--constraints; empty = none).
+void runConstrainedSynth(const SynthArgs& args, const std::string& constraintsPath, const GlobalOptions& global) {
   engine::TileSynthesisOptions o = args.options;
   if (args.set == "planar16")
     o.set = engine::TileSet::Planar16;
@@ -89,10 +89,19 @@ void runSynth(const SynthArgs& args, const GlobalOptions& global) {
   const engine::ShBtfShape& shape = shbtf.shape();
   const engine::RotatedExemplars exemplars(engine::Exemplar::fromShBtf(shbtf, scheme), shape.lightBands,
                                            shape.viewBands);
+  // Checked before any work, so a bad file fails at once (naming the file).
+  const engine::SynthesisConstraints constraints =
+      constraintsPath.empty() ? engine::SynthesisConstraints{} : engine::SynthesisConstraints::load(constraintsPath);
+  try {
+    constraints.validate(o, shape.width, shape.height);
+  } catch (const Error& e) {
+    fail("{}: {}", constraintsPath, e.what());
+  }
   const std::unique_ptr<Backend> backend = openBackend(args.gpu, global.quiet);
 
   const Stopwatch clock;
-  const engine::SynthesizedTileSet tiles = engine::synthesizeTiles(exemplars, o, backend->backend.get());
+  const engine::SynthesizedTileSet tiles =
+      engine::synthesizeTiles(exemplars, o, constraints, backend->backend.get());
   nlohmann::json metadata = {
       {"source", input.filename().string()},
       {"method", o.method},
@@ -105,12 +114,19 @@ void runSynth(const SynthArgs& args, const GlobalOptions& global) {
       {"maxTotalError", o.maxTotalError},
       {"errorMaps", backend->name},
   };
+  if (!constraints.empty()) {
+    metadata["constraints"] = std::filesystem::path(constraintsPath).filename().string();
+    metadata["pinnedFeatures"] = constraints.placements.size();
+  }
   const engine::TileLibrary library = engine::makeTileLibrary(tiles, exemplars, metadata);
   engine::saveBtfTiles(args.output, library);
   if (global.quiet) return;
   fmt::print("{}: {} {} tiles of {}² texels (h = {}, {} colours, {}×{} bands) by {} in {} → {}\n", input.string(),
              tiles.tiles.size(), engine::tileSetName(tiles.set), tiles.tileSize, tiles.edgeHeight, tiles.colours,
              shape.lightBands, shape.viewBands, tiles.method, formatSeconds(clock.seconds()), args.output);
+  if (!constraints.empty())
+    fmt::print("  constraints {}: {} feature placements, {} fixed corner pairs\n", constraintsPath,
+               constraints.placements.size(), constraints.corners.size());
   fmt::print("  steps: corners {}, edges {}, frames {}, interiors {} (error maps: {})\n",
              formatSeconds(tiles.times.corners), formatSeconds(tiles.times.edges), formatSeconds(tiles.times.frames),
              formatSeconds(tiles.times.interiors), backend->name);
@@ -123,8 +139,13 @@ void runSynth(const SynthArgs& args, const GlobalOptions& global) {
   if (seams.contains("surface") && seams["surface"].is_object()) line("cube, 8×8 cells per face", seams["surface"]);
 }
 
+}  // namespace
+
+void runSynth(const SynthArgs& args, const GlobalOptions& global) { runConstrainedSynth(args, "", global); }
+
 void addSynthCommand(CLI::App& app, const GlobalOptions& global, Action& action) {
   auto args = std::make_shared<SynthArgs>();
+  auto constraints = std::make_shared<std::string>();
   engine::TileSynthesisOptions& o = args->options;
   auto* cmd = app.add_subcommand(
       "synth",
@@ -161,7 +182,13 @@ void addSynthCommand(CLI::App& app, const GlobalOptions& global, Action& action)
       ->capture_default_str();
   cmd->add_option("--gpu", args->gpu, "Error maps on the GPU: auto (a real GPU when present), on or off")
       ->capture_default_str();
-  cmd->callback([args, &global, &action] { action = [args, &global] { runSynth(*args, global); }; });
+  cmd->add_option("--constraints", *constraints,
+                  "Pinned features and fixed corner samples (JSON, docs/constraints.md; four-step only):\n"
+                  "the same tiles as `btftile edit` makes for the same constraints")
+      ->check(CLI::ExistingFile);
+  cmd->callback([args, constraints, &global, &action] {
+    action = [args, constraints, &global] { runConstrainedSynth(*args, *constraints, global); };
+  });
 }
 
 }  // namespace btf::app

@@ -29,7 +29,7 @@ bool providesEnd(const Slot& slot, int quarter) { return quarter == 2 * slot.col
 }  // namespace
 
 CornerSampling::CornerSampling(const RotatedExemplars& exemplars, const TileGeometry& geometry,
-                               const CornerSamplingOptions& options)
+                               const CornerSamplingOptions& options, std::span<const CornerConstraint> fixedSamples)
     : exemplars_(&exemplars), geometry_(geometry) {
   geometry.validate();
   if (options.colours < 1 || options.colours > kMaxWangColours)
@@ -63,8 +63,24 @@ CornerSampling::CornerSampling(const RotatedExemplars& exemplars, const TileGeom
     return CornerSample{static_cast<int>(mixSeed(r, 1) % static_cast<std::uint64_t>(e.width() - n + 1)),
                         static_cast<int>(mixSeed(r, 2) % static_cast<std::uint64_t>(e.height() - h + 1))};
   };
-  // Start from one random position per sample.
+  std::vector<std::uint8_t> fixed(static_cast<std::size_t>(colours), 0);
+  for (const CornerConstraint& f : fixedSamples) {
+    if (f.colour < 0 || f.colour >= colours)
+      fail("corner sampling: fixed samples of colour {} are outside the {} colours", f.colour, colours);
+    if (fixed[static_cast<std::size_t>(f.colour)])
+      fail("corner sampling: colour {} has fixed samples twice", f.colour);
+    for (const CornerSample& sample : {f.left, f.right})
+      if (sample.x < 0 || sample.y < 0 || sample.x + n > e.width() || sample.y + h > e.height())
+        fail("corner sampling: fixed sample ({}, {}) of colour {} is not a {}×{} block inside the {}×{} exemplar",
+             sample.x, sample.y, f.colour, n, h, e.width(), e.height());
+    fixed[static_cast<std::size_t>(f.colour)] = 1;
+  }
+  // Start from one random position per sample (the fixed ones where given).
   for (std::size_t s = 0; s < slots.size(); ++s) placeSample(slots[s].colour, slots[s].left, randomSample(s));
+  for (const CornerConstraint& f : fixedSamples) {
+    placeSample(f.colour, true, f.left);
+    placeSample(f.colour, false, f.right);
+  }
 
   auto slotCost = [&](const Slot& slot) {
     double cost = 0;
@@ -76,6 +92,7 @@ CornerSampling::CornerSampling(const RotatedExemplars& exemplars, const TileGeom
   for (int round = 0; round < options.rounds; ++round)
     for (std::size_t s = 0; s < slots.size(); ++s) {
       const Slot& slot = slots[s];
+      if (fixed[static_cast<std::size_t>(slot.colour)]) continue;
       CornerSample best = slot.left ? left(slot.colour) : right(slot.colour);
       double bestCost = slotCost(slot);
       for (int k = 0; k < options.candidates; ++k) {

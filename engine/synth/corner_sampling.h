@@ -25,9 +25,24 @@
 #include "engine/tiling/canonical_arrangement.h"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace btf::engine {
+
+// A corner sample: the h/2 × h block of the unturned exemplar at (x, y).
+struct CornerSample {
+  int x = 0, y = 0;
+  bool operator==(const CornerSample&) const = default;
+};
+
+// Both corner samples of `colour` given by the user (synthesis_constraints.h):
+// placed first, never moved by the coordinate descent.
+struct CornerConstraint {
+  int colour = 0;
+  CornerSample left, right;
+  bool operator==(const CornerConstraint&) const = default;
+};
 
 struct CornerSamplingOptions {
   int colours = kDefaultWangColours;
@@ -36,18 +51,16 @@ struct CornerSamplingOptions {
   std::uint64_t seed = 1;
 };
 
-// A corner sample: the h/2 × h block of the unturned exemplar at (x, y).
-struct CornerSample {
-  int x = 0, y = 0;
-  bool operator==(const CornerSample&) const = default;
-};
-
 class CornerSampling final : public CornerJoins {
 public:
   // Throws btf::Error when the exemplar is smaller than a sample or the
   // options are out of range (colours in [1, kMaxWangColours], candidates ≥ 1,
-  // rounds ≥ 0).
-  CornerSampling(const RotatedExemplars& exemplars, const TileGeometry& geometry, const CornerSamplingOptions& options);
+  // rounds ≥ 0, fixed samples inside the exemplar, one pair per colour).
+  // `fixed`: at most one pair per colour; the random streams of the other
+  // samples do not depend on it, so without fixed samples the result is the
+  // unconstrained one.
+  CornerSampling(const RotatedExemplars& exemplars, const TileGeometry& geometry, const CornerSamplingOptions& options,
+                 std::span<const CornerConstraint> fixed = {});
 
   int colours() const { return static_cast<int>(left_.size()); }
   CornerSample left(int colour) const { return left_[static_cast<std::size_t>(colour)]; }

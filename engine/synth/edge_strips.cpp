@@ -25,13 +25,12 @@ EdgeSynthesisResult synthesizeEdges(const RotatedExemplars& exemplars, const Pat
       for (int s = 0; s < w; ++s) {
         const bool corner = s < n || s >= w - n;
         const TexelSource source = partial.at(s, t);
-        if (corner != !(source == kNoSource))
-          fail("edge synthesis: strip {} texel ({}, {}) must {}", colour, s, t,
-               corner ? "hold its corner sample" : "be empty between the corner samples");
-        if (corner)
-          canvas.set(s, t, sourceValue(exemplars, source), source);
-        else
+        if (corner && source == kNoSource)
+          fail("edge synthesis: strip {} texel ({}, {}) must hold its corner sample", colour, s, t);
+        if (source == kNoSource)
           region[canvas.index(s, t)] = 1;
+        else  // a corner sample or a pinned texel: fixed content
+          canvas.set(s, t, sourceValue(exemplars, source), source);
       }
     FillOptions fill = options.fill;
     fill.patchWidth = std::min(fill.patchWidth, w);

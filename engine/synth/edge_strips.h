@@ -28,8 +28,10 @@ struct EdgeSynthesisResult {
 };
 
 // Completes each partial strip (w × h, corner samples filled, kNoSource
-// between). Throws btf::Error when a strip is not such a partial strip or the
-// fill options are invalid. Deterministic for the seed.
+// between except for pinned texels: synthesis_constraints.h features, kept
+// verbatim as fixed content that no cut passes through, error 0). Throws
+// btf::Error when a strip is not such a partial strip or the fill options are
+// invalid. Deterministic for the seed.
 EdgeSynthesisResult synthesizeEdges(const RotatedExemplars& exemplars, const PatchSources& sources,
                                     const TileGeometry& geometry, const std::vector<EdgeStrip>& partialStrips,
                                     const EdgeSynthesisOptions& options, ErrorMapBackend* backend = nullptr);

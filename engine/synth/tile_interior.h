@@ -16,6 +16,8 @@
 #include "engine/synth/graph_cut_fill.h"
 #include "engine/synth/tile_frame.h"
 
+#include <span>
+
 namespace btf::engine {
 
 class ErrorMapBackend;
@@ -29,14 +31,21 @@ struct InteriorResult {
 
 // Fills the interior of `frame` with `fill` (patch size clamped to the tile;
 // fill.initialError is set here), the inner `overlap` rows of the frame band
-// replaceable (0 ≤ overlap < h/2, else btf::Error). Throws btf::Error when the
-// fill does not complete within fill.maxIterations.
+// replaceable (0 ≤ overlap < h/2, else btf::Error). `pinned` (empty, or w²
+// sources with kNoSource where free) holds texels that stay verbatim and that
+// no cut passes through (synthesis_constraints.h): inside the frame they are
+// written first, on the frame they must equal the frame's texel (else
+// btf::Error). Throws btf::Error when the fill does not complete within
+// fill.maxIterations.
 InteriorResult synthesizeInterior(const RotatedExemplars& exemplars, const PatchSources& sources,
                                   const TileGeometry& geometry, const TileFrame& frame, const FillOptions& fill,
-                                  int overlap = 0, ErrorMapBackend* backend = nullptr);
+                                  int overlap = 0, ErrorMapBackend* backend = nullptr,
+                                  std::span<const TexelSource> pinned = {});
 
 // The fill mask of a tile's interior synthesis: 1 inside the frame, 2 on the
-// inner `overlap` rows of the band, 0 on the rest of the frame.
-std::vector<std::uint8_t> interiorRegion(const TileGeometry& geometry, const TileFrame& frame, int overlap);
+// inner `overlap` rows of the band, 0 on the rest of the frame and on the
+// pinned texels (as above; empty = none).
+std::vector<std::uint8_t> interiorRegion(const TileGeometry& geometry, const TileFrame& frame, int overlap,
+                                         std::span<const TexelSource> pinned = {});
 
 }  // namespace btf::engine

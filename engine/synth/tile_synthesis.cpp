@@ -12,6 +12,7 @@
 #include "engine/synth/patch_search.h"
 #include "engine/synth/tile_frame.h"
 #include "engine/synth/tile_interior.h"
+#include "engine/synth/tile_synthesis_session.h"
 #include "engine/util/error.h"
 #include "engine/util/progress.h"
 
@@ -24,17 +25,11 @@ namespace btf::engine {
 namespace {
 
 // Salts of the random streams, one per step.
-constexpr std::uint64_t kCornerSalt = 1, kEdgeSalt = 2, kInteriorSalt = 3, kDiamondSalt = 4;
+constexpr std::uint64_t kCornerSalt = 1, kEdgeSalt = 2, kInteriorSalt = 3, kDiamondSalt = 4, kDiversitySalt = 5;
 
 // Minimum distance (texels, Chebyshev) between the offsets an interior fill
 // step cuts, so that they are different patches, not one shifted by a texel.
 constexpr int kCutCandidateSpacing = 4;
-
-std::vector<int> turnList(int patchTurns) {
-  if (patchTurns == 1) return {0};
-  if (patchTurns == 2) return {0, 2};
-  return {0, 1, 2, 3};
-}
 
 // Fill options for a region of `texels` texels, thresholds in absolute units.
 FillOptions fillOptions(const TileSynthesisOptions& o, double scale, int regionTexels, int patchWidth,
@@ -52,17 +47,6 @@ FillOptions fillOptions(const TileSynthesisOptions& o, double scale, int regionT
   return f;
 }
 
-// The automatic interior avoid radius: each tile gets an equal share of the
-// candidate origins (all entries), a square of side 2r + 1; at least 1, at
-// most h/2.
-int autoAvoidRadius(const PatchSources& sources, int patch, int h, int tiles) {
-  double offsets = 0;
-  for (int e = 0; e < sources.count(); ++e)
-    offsets += static_cast<double>(sources.exemplar(e).width() - patch + 1) * (sources.exemplar(e).height() - patch + 1);
-  const int share = static_cast<int>(std::floor((std::sqrt(offsets / std::max(1, tiles)) - 1) / 2));
-  return std::clamp(share, 1, std::max(1, h / 2));
-}
-
 double meanOf(const std::vector<double>& values) {
   double sum = 0;
   for (double v : values) sum += v;
@@ -72,34 +56,25 @@ double meanOf(const std::vector<double>& values) {
 void fourStep(const RotatedExemplars& exemplars, const TileSynthesisOptions& o, ErrorMapBackend* backend,
               SynthesizedTileSet& result) {
   const TileGeometry g{o.tileSize, o.edgeHeight};
-  const int w = g.tileSize, h = g.edgeHeight;
   const double scale = exemplarSeamScale(exemplars.original());
   const int count = tileCount(o.set, o.colours);
 
   Progress cornerProgress("corners", 1, o.quiet);
-  const CornerSampling corners(exemplars, g,
-                               {o.colours, o.cornerCandidates, o.cornerRounds, mixSeed(o.seed, kCornerSalt)});
+  const CornerSampling corners(exemplars, g, cornerSamplingOptions(o));
   cornerProgress.advance();
   cornerProgress.finish();
   result.times.corners = cornerProgress.seconds();
 
   Progress edgeProgress("edges", static_cast<std::uint64_t>(o.colours) + 1, o.quiet);
   // The search spaces (a PCA per turn) are built once for edges and interiors.
-  const std::vector<int> turns = turnList(o.patchTurns);
+  const std::vector<int> turns = patchTurnList(o.patchTurns);
   const PatchSources sources(exemplars, turns, o.searchRank);
   edgeProgress.advance();
-  EdgeSynthesisOptions edgeOptions;
-  edgeOptions.fill = fillOptions(o, scale, (w - h) * h, o.patchSize, h, mixSeed(o.seed, kEdgeSalt));
-  edgeOptions.fill.emptyCost = o.emptyTexelCost;
-  edgeOptions.fill.cutCandidates = o.edgeCutCandidates;
-  edgeOptions.fill.cutCandidateSpacing = kCutCandidateSpacing;
   std::vector<EdgeStrip> strips;
   for (int c = 0; c < o.colours; ++c) {
-    // One strip at a time for progress; the seed of colour c is mixed in here.
-    EdgeSynthesisOptions one = edgeOptions;
-    one.fill.seed = mixSeed(edgeOptions.fill.seed, static_cast<std::uint64_t>(c));
+    // One strip at a time for progress.
     EdgeSynthesisResult r = synthesizeEdges(exemplars, sources, g, {corners.partialStrips()[static_cast<std::size_t>(c)]},
-                                            one, backend);
+                                            edgeSynthesisOptions(o, scale, c), backend);
     strips.push_back(std::move(r.strips.front()));
     edgeProgress.advance();
   }
@@ -117,26 +92,15 @@ void fourStep(const RotatedExemplars& exemplars, const TileSynthesisOptions& o, 
   result.times.frames = frameProgress.seconds();
 
   Progress interiorProgress("interiors", static_cast<std::uint64_t>(count), o.quiet);
-  const int interior = (w - h) * (w - h);
-  const int avoidRadius = o.interiorAvoidRadius >= 0 ? o.interiorAvoidRadius
-                                                     : autoAvoidRadius(sources, std::min(o.patchSize, w), h, count);
   const int overlap = o.resolvedFrameOverlap();
   std::vector<PatchPlacement> used;  // the first interior patch of every earlier tile
   for (int id = 0; id < count; ++id) {
-    FillOptions fill = fillOptions(o, scale, interior, o.patchSize, o.patchSize,
-                                   mixSeed(mixSeed(o.seed, kInteriorSalt), static_cast<std::uint64_t>(id)));
-    fill.refinePatchWidth = fill.refinePatchHeight = o.refinePatchSize;
+    FillOptions fill = interiorFillOptions(o, sources, scale, id, count);
     fill.avoid = used;
-    fill.emptyCost = o.emptyTexelCost;
-    fill.cutCandidates = o.interiorCutCandidates;
-    fill.cutCandidateSpacing = kCutCandidateSpacing;
-    fill.avoidRadius = avoidRadius;
     InteriorResult r =
         synthesizeInterior(exemplars, sources, g, frames[static_cast<std::size_t>(id)], fill, overlap, backend);
     if (!r.placements.empty()) used.push_back(r.placements.front());
-    SynthesizedTile& tile = result.tiles[static_cast<std::size_t>(id)];
-    tile.texels = std::move(r.texels);
-    tile.meanSeamError = meanOf(r.texelError);
+    result.tiles[static_cast<std::size_t>(id)] = synthesizedTile(std::move(r));
     interiorProgress.advance();
   }
   interiorProgress.finish();
@@ -191,10 +155,75 @@ double exemplarSeamScale(const Exemplar& exemplar) {
   return pairs > 0 ? sum / static_cast<double>(pairs) : 0.0;
 }
 
-SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileSynthesisOptions& options,
-                                   ErrorMapBackend* backend) {
-  options.validate();
-  const Exemplar& e = exemplar.original();
+CornerSamplingOptions cornerSamplingOptions(const TileSynthesisOptions& o) {
+  return {o.colours, o.cornerCandidates, o.cornerRounds, mixSeed(o.seed, kCornerSalt)};
+}
+
+std::vector<int> patchTurnList(int patchTurns) {
+  if (patchTurns == 1) return {0};
+  if (patchTurns == 2) return {0, 2};
+  return {0, 1, 2, 3};
+}
+
+EdgeSynthesisOptions edgeSynthesisOptions(const TileSynthesisOptions& o, double scale, int colour) {
+  const int w = o.tileSize, h = o.edgeHeight;
+  EdgeSynthesisOptions edge;
+  edge.fill = fillOptions(o, scale, (w - h) * h, o.patchSize, h, mixSeed(o.seed, kEdgeSalt));
+  edge.fill.emptyCost = o.emptyTexelCost;
+  edge.fill.cutCandidates = o.edgeCutCandidates;
+  edge.fill.cutCandidateSpacing = kCutCandidateSpacing;
+  // synthesizeEdges mixes in the strip's index within its call again.
+  edge.fill.seed = mixSeed(edge.fill.seed, static_cast<std::uint64_t>(colour));
+  return edge;
+}
+
+int interiorAvoidRadius(const TileSynthesisOptions& o, const PatchSources& sources, int tiles) {
+  if (o.interiorAvoidRadius >= 0) return o.interiorAvoidRadius;
+  const int patch = std::min(o.patchSize, o.tileSize), h = o.edgeHeight;
+  double offsets = 0;
+  for (int e = 0; e < sources.count(); ++e)
+    offsets += static_cast<double>(sources.exemplar(e).width() - patch + 1) * (sources.exemplar(e).height() - patch + 1);
+  const int share = static_cast<int>(std::floor((std::sqrt(offsets / std::max(1, tiles)) - 1) / 2));
+  return std::clamp(share, 1, std::max(1, h / 2));
+}
+
+FillOptions interiorFillOptions(const TileSynthesisOptions& o, const PatchSources& sources, double scale, int id,
+                                int tiles) {
+  const int interior = (o.tileSize - o.edgeHeight) * (o.tileSize - o.edgeHeight);
+  FillOptions fill = fillOptions(o, scale, interior, o.patchSize, o.patchSize,
+                                 mixSeed(mixSeed(o.seed, kInteriorSalt), static_cast<std::uint64_t>(id)));
+  fill.refinePatchWidth = fill.refinePatchHeight = o.refinePatchSize;
+  fill.emptyCost = o.emptyTexelCost;
+  fill.cutCandidates = o.interiorCutCandidates;
+  fill.cutCandidateSpacing = kCutCandidateSpacing;
+  fill.avoidRadius = interiorAvoidRadius(o, sources, tiles);
+  return fill;
+}
+
+std::vector<PatchPlacement> seededInteriorAvoid(const TileSynthesisOptions& o, const PatchSources& sources, int radius,
+                                                int id) {
+  std::vector<PatchPlacement> avoid;
+  if (radius <= 0) return avoid;
+  const int patch = std::min(o.patchSize, o.tileSize), step = 2 * radius + 1;
+  const std::uint64_t seed = mixSeed(mixSeed(o.seed, kDiversitySalt), static_cast<std::uint64_t>(id));
+  std::uint64_t square = 0;
+  for (int e = 0; e < sources.count(); ++e) {
+    const int xs = sources.exemplar(e).width() - patch + 1, ys = sources.exemplar(e).height() - patch + 1;
+    for (int y = radius; y - radius < ys; y += step)
+      for (int x = radius; x - radius < xs; x += step)
+        if (mixSeed(seed, square++) % 4 != 0) avoid.push_back({e, x, y});
+  }
+  return avoid;
+}
+
+SynthesizedTile synthesizedTile(InteriorResult&& interior) {
+  SynthesizedTile tile;
+  tile.texels = std::move(interior.texels);
+  tile.meanSeamError = meanOf(interior.texelError);
+  return tile;
+}
+
+void checkExemplarFits(const Exemplar& e, const TileSynthesisOptions& options) {
   const bool diamond = options.method == "diamond";
   const int need = diamond ? options.tileSize : std::min(options.patchSize, options.tileSize);
   if (e.width() < need || e.height() < need || e.width() < options.edgeHeight || e.height() < options.edgeHeight)
@@ -203,7 +232,10 @@ SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileS
          std::max(need, options.edgeHeight));
   if (e.width() > 65535 || e.height() > 65535)
     fail("tile synthesis: the {}×{} exemplar exceeds the 65535 texels a source can address", e.width(), e.height());
+}
 
+SynthesizedTileSet tileSetShell(const RotatedExemplars& exemplar, const TileSynthesisOptions& options) {
+  const Exemplar& e = exemplar.original();
   SynthesizedTileSet result;
   result.set = options.set;
   result.colours = options.colours;
@@ -216,7 +248,15 @@ SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileS
   result.lightBands = exemplar.lightBands();
   result.viewBands = exemplar.viewBands();
   result.tiles.resize(static_cast<std::size_t>(tileCount(options.set, options.colours)));
-  if (diamond) {
+  return result;
+}
+
+SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileSynthesisOptions& options,
+                                   ErrorMapBackend* backend) {
+  options.validate();
+  checkExemplarFits(exemplar.original(), options);
+  SynthesizedTileSet result = tileSetShell(exemplar, options);
+  if (options.method == "diamond") {
     DiamondOptions d;
     d.colours = options.colours;
     d.seed = mixSeed(options.seed, kDiamondSalt);
@@ -227,6 +267,19 @@ SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileS
     fourStep(exemplar, options, backend, result);
   }
   return result;
+}
+
+SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileSynthesisOptions& options,
+                                   const SynthesisConstraints& constraints, ErrorMapBackend* backend) {
+  if (constraints.empty()) {
+    // Checked as the session would, so an error does not depend on emptiness.
+    options.validate();
+    constraints.validate(options, exemplar.original().width(), exemplar.original().height());
+    return synthesizeTiles(exemplar, options, backend);
+  }
+  TileSynthesisSession session(exemplar, options, backend);
+  session.update(constraints);
+  return session.tiles();
 }
 
 }  // namespace btf::engine

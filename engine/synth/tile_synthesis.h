@@ -6,16 +6,22 @@
 // tile arrangement of any topology (canonical_arrangement.h: Planar16 or
 // Surface96). The result references exemplar texels and their quarter turns
 // (tile_set.h); packing into a file is btftiles_file.h's job.
+#include "engine/synth/corner_sampling.h"
+#include "engine/synth/edge_strips.h"
 #include "engine/synth/graph_cut.h"
+#include "engine/synth/graph_cut_fill.h"
 #include "engine/synth/rotated_exemplar.h"
+#include "engine/synth/tile_interior.h"
 #include "engine/synth/tile_set.h"
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace btf::engine {
 
 class ErrorMapBackend;
+struct SynthesisConstraints;
 
 struct TileSynthesisOptions {
   TileSet set = TileSet::Surface96;
@@ -52,7 +58,10 @@ struct TileSynthesisOptions {
   // at least this far (Chebyshev, texels) from the first interior patch of
   // every earlier tile; −1 = automatic (the offsets shared out among the
   // tiles, at most h/2), 0 = off. Without it, tiles whose frames come from
-  // the same strips all copy the same best-matching block.
+  // the same strips all copy the same best-matching block. With constraints
+  // (synthesizeTiles overload below) a tile may not depend on other tiles, so
+  // there each tile avoids a seeded three quarters of the candidate origins
+  // instead (seededInteriorAvoid), squares of this radius.
   int interiorAvoidRadius = -1;
   // Inner rows of each side's half (of h/2) that the interior's cut may
   // replace (tile_interior.h); 0 = the paper's fixed frame, −1 = automatic
@@ -92,5 +101,47 @@ double exemplarSeamScale(const Exemplar& exemplar);
 // the tile and patch sizes.
 SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileSynthesisOptions& options,
                                    ErrorMapBackend* backend = nullptr);
+
+// The same honouring user constraints (synthesis_constraints.h; four-step
+// method only, else btf::Error): pinned features, fixed corner samples.
+// Empty constraints give exactly the overload above; otherwise the result is
+// what a TileSynthesisSession (tile_synthesis_session.h) holds after any
+// sequence of updates ending with these constraints.
+SynthesizedTileSet synthesizeTiles(const RotatedExemplars& exemplar, const TileSynthesisOptions& options,
+                                   const SynthesisConstraints& constraints, ErrorMapBackend* backend = nullptr);
+
+// ---- The settings of each step, shared by both overloads and the session ----
+
+// Corner sampling with the options' candidates, rounds and salted seed.
+CornerSamplingOptions cornerSamplingOptions(const TileSynthesisOptions& options);
+// The exemplar turns of options.patchTurns (1 → {0}, 2 → {0, 2}, 4 → all).
+std::vector<int> patchTurnList(int patchTurns);
+// The fill of the strip of `colour` (pass it alone to synthesizeEdges);
+// `scale` = exemplarSeamScale.
+EdgeSynthesisOptions edgeSynthesisOptions(const TileSynthesisOptions& options, double scale, int colour);
+// The fill of tile `id`'s interior, avoid list empty, avoidRadius resolved
+// (interiorAvoidRadius) for a set of `tiles` tiles.
+FillOptions interiorFillOptions(const TileSynthesisOptions& options, const PatchSources& sources, double scale,
+                                int id, int tiles);
+// options.interiorAvoidRadius with −1 resolved: an equal share of the
+// candidate origins per tile (a square of side 2r + 1), in [1, h/2].
+int interiorAvoidRadius(const TileSynthesisOptions& options, const PatchSources& sources, int tiles);
+// The constrained synthesis' diversity rule, a function of (seed, id) only:
+// the candidate origins of every entry are covered by squares of `radius`
+// (a grid of step 2r + 1), and tile `id` avoids each with probability 3/4
+// (seeded by seed and id). Measured (holes 80², w 40, h 16, Planar16, the
+// same strips): seam ratio 2.569 vs 2.560 for the earlier-tiles rule, 14 vs
+// 16 distinct tile-centre sources of 16; avoiding half gave 2.449 but only 10.
+// Empty when radius is 0.
+std::vector<PatchPlacement> seededInteriorAvoid(const TileSynthesisOptions& options, const PatchSources& sources,
+                                                int radius, int id);
+// Throws btf::Error when the exemplar is too small for the options' tile,
+// patch and edge sizes or too large for a TexelSource.
+void checkExemplarFits(const Exemplar& exemplar, const TileSynthesisOptions& options);
+// The result's description fields from the options and exemplar, tiles sized
+// (tileCount) but empty, times 0.
+SynthesizedTileSet tileSetShell(const RotatedExemplars& exemplar, const TileSynthesisOptions& options);
+// A tile of the result from its interior fill (texels, mean seam error).
+SynthesizedTile synthesizedTile(InteriorResult&& interior);
 
 }  // namespace btf::engine

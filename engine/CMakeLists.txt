@@ -29,6 +29,8 @@ btftile_module(param btftile_util btftile_mesh Boost::graph)
 btftile_module(tiling btftile_util btftile_sh btftile_mesh btftile_param)
 # Graph-cut synthesis: Boykov–Kolmogorov max-flow from Boost.Graph (Boost found above).
 btftile_module(synth btftile_util btftile_sh btftile_codec btftile_tiling Boost::graph)
+# Feature extraction and colour tuning of an SH exemplar (issue #7, paper §3.3).
+btftile_module(edit btftile_util btftile_sh btftile_codec btftile_synth btftile_image Boost::graph)
 # Numerical hard cases shared by the tests and the benchmark report.
 btftile_module(stability btftile_util btftile_sh btftile_codec btftile_tiling btftile_mesh)
 # Dressing previews: CPU primary rays through Embree 3.

@@ -27,5 +27,6 @@ void addPreviewCommand(CLI::App& app, const GlobalOptions& global, Action& actio
 void addSynthCommand(CLI::App& app, const GlobalOptions& global, Action& action);    // cmd_synth.cpp
 void addRenderCommand(CLI::App& app, const GlobalOptions& global, Action& action);   // cmd_render.cpp
 void addViewCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_view.cpp
+void addTuneCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_tune.cpp
 
 }  // namespace btf::app

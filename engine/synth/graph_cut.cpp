@@ -5,45 +5,13 @@
 #include "engine/synth/graph_cut.h"
 
 #include "engine/synth/exemplar.h"
+#include "engine/synth/max_flow.h"
 #include "engine/util/error.h"
-
-// GCC 12+ reports a false maybe-uninitialized inside Boost.Graph's edge
-// iterators (default-constructed optional<pair<iterator>>); silence it for the
-// Boost headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
-#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <cmath>
 
 namespace btf::engine {
-
-namespace {
-
-using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-using EdgeDescriptor = Traits::edge_descriptor;
-struct EdgeData {
-  double capacity = 0;
-  double residual = 0;
-  EdgeDescriptor reverse;
-};
-using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, EdgeData>;
-
-// An undirected edge of capacity `forward` one way and `backward` the other:
-// a pair of directed edges, each the other's reverse (Boost's BK contract).
-void addEdgePair(Graph& g, std::size_t a, std::size_t b, double forward, double backward) {
-  const EdgeDescriptor ab = boost::add_edge(a, b, g).first;
-  const EdgeDescriptor ba = boost::add_edge(b, a, g).first;
-  g[ab].capacity = forward;
-  g[ba].capacity = backward;
-  g[ab].reverse = ba;
-  g[ba].reverse = ab;
-}
-
-}  // namespace
 
 SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
   const std::size_t n = static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height);
@@ -70,8 +38,8 @@ SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
       fail("graph cut: texel ({}, {}) must keep old content but has none", i % in.width, i / in.width);
 
   // Vertices 0..n-1 are texels, n the source (old), n+1 the sink (new).
-  Graph g(n + 2);
-  const std::size_t source = n, sink = n + 1;
+  MaxFlowGraph g(n);
+  const std::size_t source = g.source(), sink = g.sink();
   double total = 0;
   const bool extend = emptyCost == EmptyTexelCost::kExtendOld;
   // ‖A(s) − B(t)‖ for a filled s beside an empty t (kExtendOld), else 0.
@@ -84,7 +52,7 @@ SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
     const double m =
         static_cast<double>(cut.difference[a]) + cut.difference[b] + extendedShare(a, b) + extendedShare(b, a);
     total += m;
-    addEdgePair(g, a, b, m, m);
+    g.addEdgePair(a, b, m, m);
   };
   for (int y = 0; y < in.height; ++y)
     for (int x = 0; x < in.width; ++x) {
@@ -95,7 +63,7 @@ SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
   for (std::size_t i = 0; i < in.keepOldCost.size(); ++i) {
     const double c = in.keepOldCost[i];
     if (!std::isfinite(c) || c < 0) fail("graph cut: keep-old cost {} at texel {} must be finite and ≥ 0", c, i);
-    if (c > 0) addEdgePair(g, i, sink, c, 0);
+    if (c > 0) g.addEdgePair(i, sink, c, 0);
     total += c;
   }
   // Larger than any finite cut: an "infinite" t-link that is still exact
@@ -103,25 +71,18 @@ SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
   const double infinite = 2 * total + 1;
   for (std::size_t i = 0; i < n; ++i) {
     const SeamConstraint c = constraint(i);
-    if (c == SeamConstraint::kKeepOld) addEdgePair(g, source, i, infinite, 0);
-    if (c == SeamConstraint::kTakeNew) addEdgePair(g, i, sink, infinite, 0);
+    if (c == SeamConstraint::kKeepOld) g.addEdgePair(source, i, infinite, 0);
+    if (c == SeamConstraint::kTakeNew) g.addEdgePair(i, sink, infinite, 0);
   }
 
-  std::vector<boost::default_color_type> color(n + 2);
-  std::vector<long> distance(n + 2);
-  std::vector<EdgeDescriptor> predecessor(n + 2);
-  const auto index = boost::get(boost::vertex_index, g);
-  cut.cost = boost::boykov_kolmogorov_max_flow(
-      g, boost::get(&EdgeData::capacity, g), boost::get(&EdgeData::residual, g), boost::get(&EdgeData::reverse, g),
-      boost::make_iterator_property_map(predecessor.begin(), index), boost::make_iterator_property_map(color.begin(), index),
-      boost::make_iterator_property_map(distance.begin(), index), index, source, sink);
+  cut.cost = g.solve();
   if (cut.cost >= infinite) fail("graph cut: the hard constraints conflict (a keep-old texel is tied to a take-new one)");
 
   // The sink tree (white) is the new side; free (gray) texels are reachable from
   // neither terminal, and either label gives a minimum cut, so they stay old.
   cut.takesNew.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
-    cut.takesNew[i] = color[i] == boost::color_traits<boost::default_color_type>::white() ? 1 : 0;
+    cut.takesNew[i] = g.side(i) == MaxFlowGraph::Side::kSink ? 1 : 0;
 
   cut.seamError.assign(n, 0.0f);
   for (int y = 0; y < in.height; ++y)

@@ -28,5 +28,6 @@ void addSynthCommand(CLI::App& app, const GlobalOptions& global, Action& action)
 void addRenderCommand(CLI::App& app, const GlobalOptions& global, Action& action);   // cmd_render.cpp
 void addViewCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_view.cpp
 void addTuneCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_tune.cpp
+void addEditCommand(CLI::App& app, const GlobalOptions& global, Action& action);     // cmd_edit.cpp
 
 }  // namespace btf::app

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   btf::app::addRenderCommand(app, global, action);
   btf::app::addViewCommand(app, global, action);
   btf::app::addTuneCommand(app, global, action);
+  btf::app::addEditCommand(app, global, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

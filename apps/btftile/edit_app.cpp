@@ -1,18 +1,13 @@
-// The window of `btftile edit`: GLFW + Vulkan swapchain + ImGui panel over one
-// CPU-composited frame (issue #7 part 4; paper §3.3, Fig. 7). See edit_app.h.
+// The window of `btftile edit`: the viewer's presenter (GLFW + Vulkan swapchain +
+// ImGui overlay) showing the editor's panel over one CPU-composited frame
+// (issue #7 part 4; paper §3.3, Fig. 7). See edit_app.h.
 #include "apps/btftile/edit_app.h"
 
-#include "apps/btftile/viewer_app.h"
 #include "apps/btftile/viewer_frame_source.h"
 #include "apps/btftile/viewer_overlay.h"
-#include "apps/btftile/viewer_swapchain.h"
-#include "compute/buffer.h"
-#include "compute/commands.h"
-#include "compute/vk_check.h"
 #include "engine/edit/segmentation.h"
 #include "engine/image/image.h"
 #include "engine/util/error.h"
-#include "engine/util/srgb.h"
 
 #define GLFW_INCLUDE_NONE
 #define GLFW_INCLUDE_VULKAN
@@ -20,58 +15,32 @@
 #include <fmt/format.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <cstring>
+#include <exception>
 #include <utility>
 
 namespace btf::app {
-
-struct EditApp::Vulkan {
-  VkSurfaceKHR surface = VK_NULL_HANDLE;
-  compute::Buffer upload;    // the composite's display bytes
-  compute::Buffer readback;  // the presented image, for screenshots
-};
 
 namespace {
 
 EditApp* appOf(GLFWwindow* window) { return static_cast<EditApp*>(glfwGetWindowUserPointer(window)); }
 
-std::string glfwErrorText() {
-  const char* description = nullptr;
-  const int code = glfwGetError(&description);
-  return code == GLFW_NO_ERROR ? std::string("no GLFW error")
-                               : fmt::format("{} (GLFW error {:#x})", description ? description : "?", code);
-}
-
 }  // namespace
 
 EditApp::EditApp(EditModel& model, const EditAppOptions& options)
-    : model_(model), options_(options), input_(model), vk_(std::make_unique<Vulkan>()) {
-  try {
-    Viewer::checkDisplay();
-    if (!glfwInit()) fail("edit: GLFW could not start: {}", glfwErrorText());
-    glfwStarted_ = true;
-    if (!glfwVulkanSupported()) fail("edit: GLFW finds no Vulkan loader or no window-system support in it");
-    compute::ContextOptions contextOptions;
-    contextOptions.log = options.log;
-    contextOptions.graphics = true;
-    std::uint32_t extensionCount = 0;
-    const char** extensions = glfwGetRequiredInstanceExtensions(&extensionCount);
-    if (!extensions) fail("edit: the Vulkan driver cannot present to windows: {}", glfwErrorText());
-    for (std::uint32_t i = 0; i < extensionCount; ++i) contextOptions.instanceExtensions.emplace_back(extensions[i]);
-    contextOptions.deviceExtensions.emplace_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
-    auto created = compute::Context::create(contextOptions);
-    if (!created) fail("edit: no Vulkan device for the window: {}", created.error());
-    context_ = std::move(created).value();
-
-    glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-    glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
-    const std::string title = fmt::format("btftile edit — {}", model.options().exemplarPath.filename().string());
-    window_ = glfwCreateWindow(options.width, options.height, title.c_str(), nullptr, nullptr);
-    if (!window_) fail("edit: could not open a {}×{} window: {}", options.width, options.height, glfwErrorText());
-    glfwSetWindowUserPointer(window_, this);
-    // Set before the overlay so ImGui's handlers chain to it. Exceptions must
-    // not cross GLFW's C frames: kept and rethrown by frame().
-    glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int mods) {
+    : model_(model), options_(options), input_(model) {
+  PresenterOptions presenterOptions;
+  presenterOptions.what = "edit";
+  presenterOptions.title = fmt::format("btftile edit — {}", model.options().exemplarPath.filename().string());
+  presenterOptions.width = options.width;
+  presenterOptions.height = options.height;
+  presenterOptions.visible = options.visible;
+  presenterOptions.log = options.log;
+  // Set before the overlay so ImGui's handlers chain to it. Exceptions must
+  // not cross GLFW's C frames: kept and rethrown by frame().
+  presenter_ = std::make_unique<WindowPresenter>(presenterOptions, this, [](GLFWwindow* window) {
+    glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int mods) {
       if (action != GLFW_PRESS) return;
       EditApp* app = appOf(w);
       try {
@@ -80,57 +49,20 @@ EditApp::EditApp(EditModel& model, const EditAppOptions& options)
         app->callbackError_ = std::current_exception();
       }
     });
-    VK_CHECK(glfwCreateWindowSurface(context_->instance(), window_, nullptr, &vk_->surface));
-    int fbWidth = 0, fbHeight = 0;
-    glfwGetFramebufferSize(window_, &fbWidth, &fbHeight);
-    swapchain_ = std::make_unique<Swapchain>(*context_, vk_->surface, fbWidth, fbHeight);
-    overlay_ = std::make_unique<Overlay>(*context_, window_, *swapchain_);
-    rebuild(fbWidth, fbHeight);
-    hue_ = static_cast<float>(model.document().tuning().hueDegrees);
-    saturation_ = static_cast<float>(model.document().tuning().saturation);
-  } catch (...) {
-    release();
-    throw;
-  }
+  });
+  rebuildLayout();
+  hue_ = static_cast<float>(model.document().tuning().hueDegrees);
+  saturation_ = static_cast<float>(model.document().tuning().saturation);
 }
 
-EditApp::~EditApp() { release(); }
+EditApp::~EditApp() = default;
 
-void EditApp::release() {
-  if (context_) vkDeviceWaitIdle(context_->device());
-  overlay_.reset();
-  if (context_) {
-    compute::destroyBuffer(*context_, vk_->upload);
-    compute::destroyBuffer(*context_, vk_->readback);
-  }
-  swapchain_.reset();
-  if (vk_->surface) vkDestroySurfaceKHR(context_->instance(), vk_->surface, nullptr);
-  vk_->surface = VK_NULL_HANDLE;
-  context_.reset();
-  if (window_) glfwDestroyWindow(window_);
-  window_ = nullptr;
-  if (glfwStarted_) glfwTerminate();
-  glfwStarted_ = false;
-}
-
-void EditApp::rebuild(int fbWidth, int fbHeight) {
-  if (static_cast<std::uint32_t>(fbWidth) != swapchain_->extent().width ||
-      static_cast<std::uint32_t>(fbHeight) != swapchain_->extent().height) {
-    swapchain_->recreate(fbWidth, fbHeight);
-    overlay_->setMinImageCount(swapchain_->minImageCount());
-  }
-  const int width = static_cast<int>(swapchain_->extent().width), height = static_cast<int>(swapchain_->extent().height);
+void EditApp::rebuildLayout() {
+  const int width = presenter_->width(), height = presenter_->height();
   const engine::TileSynthesisOptions& o = model_.options().synthesis;
   layout_.emplace(width, height, model_.exemplarWidth(), model_.exemplarHeight(), o.set, o.colours, o.tileSize,
                   o.edgeHeight, options_.overlay ? std::min(options_.panelWidth, width / 2) : 0);
-  const VkDeviceSize bytes = static_cast<VkDeviceSize>(width) * height * 4;
-  if (vk_->upload.size != bytes) {
-    vkDeviceWaitIdle(context_->device());
-    compute::destroyBuffer(*context_, vk_->upload);
-    compute::destroyBuffer(*context_, vk_->readback);
-    vk_->upload = compute::createBuffer(*context_, bytes, 0, compute::MemoryUse::Upload);
-    vk_->readback = compute::createBuffer(*context_, bytes, 0, compute::MemoryUse::Readback);
-  }
+  layoutGeneration_ = presenter_->generation();
   composedRevision_ = ~0ULL;  // recompose at the new size
 }
 
@@ -141,16 +73,16 @@ void EditApp::handleKey(int key, int mods) {
   if (ctrl && key == GLFW_KEY_Y) model_.redo();
 }
 
-void EditApp::close() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
+void EditApp::close() { presenter_->close(); }
 
 void EditApp::pollMouse() {
   double x = 0, y = 0;
-  glfwGetCursorPos(window_, &x, &y);
-  const bool down = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  glfwGetCursorPos(presenter_->window(), &x, &y);
+  const bool down = glfwGetMouseButton(presenter_->window(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
   if (down && !mouseDown_) {
     // A press on the panel belongs to ImGui; one on the images, and the whole
     // drag that follows (also over the panel), to the editor.
-    mouseOurs_ = !(options_.overlay && overlay_->wantsMouse()) && !layout_->panelRect().contains(x, y);
+    mouseOurs_ = !(options_.overlay && presenter_->overlay().wantsMouse()) && !layout_->panelRect().contains(x, y);
     if (mouseOurs_) input_.press(*layout_, x, y);
   } else if (down && mouseOurs_) {
     if (x != input_.pointerX() || y != input_.pointerY()) input_.move(*layout_, x, y);
@@ -183,71 +115,24 @@ void EditApp::compose() {
   }
   const engine::Image image = composeEditFrame(*layout_, scene);
   display_.resize(static_cast<std::size_t>(image.width) * image.height * 4);
-  encodeDisplayImage(image, options_.display, swapchain_->bgra(), display_.data());
+  encodeDisplayImage(image, options_.display, presenter_->bgra(), display_.data());
   composedRevision_ = model_.revision();
   composedDragging_ = dragging;
 }
 
 bool EditApp::frame(bool capture) {
-  glfwPollEvents();
+  const bool open = presenter_->pollEvents();
   if (callbackError_) std::rethrow_exception(std::exchange(callbackError_, nullptr));
-  if (glfwWindowShouldClose(window_)) return false;
-  int fbWidth = 0, fbHeight = 0;
-  glfwGetFramebufferSize(window_, &fbWidth, &fbHeight);
-  if (fbWidth == 0 || fbHeight == 0) return true;  // minimised
-  if (static_cast<std::uint32_t>(fbWidth) != swapchain_->extent().width ||
-      static_cast<std::uint32_t>(fbHeight) != swapchain_->extent().height)
-    rebuild(fbWidth, fbHeight);
+  if (!open) return false;
+  if (!presenter_->fitFramebuffer()) return true;  // minimised
+  if (presenter_->generation() != layoutGeneration_) rebuildLayout();
   pollMouse();
-  overlay_->beginFrame();
+  presenter_->overlay().beginFrame();
   if (options_.overlay) drawPanel();
   compose();
-
-  swapchain_->waitForFrame();  // the previous frame no longer reads the upload buffer
-  std::memcpy(vk_->upload.data, display_.data(), display_.size());
-  SwapchainFrame f;
-  if (!swapchain_->acquire(f)) {
-    overlay_->cancelFrame();
-    rebuild(fbWidth, fbHeight);
-    return true;
-  }
-  const VkExtent2D extent = swapchain_->extent();
-  transitionImage(f.cmd, f.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                  VK_PIPELINE_STAGE_TRANSFER_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  region.imageExtent = {extent.width, extent.height, 1};
-  vkCmdCopyBufferToImage(f.cmd, vk_->upload.buffer, f.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-  overlay_->record(f.cmd, f.framebuffer, extent);  // leaves PRESENT_SRC_KHR
-  if (capture) {
-    transitionImage(f.cmd, f.image, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                    VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
-                    VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-    vkCmdCopyImageToBuffer(f.cmd, f.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, vk_->readback.buffer, 1, &region);
-    transitionImage(f.cmd, f.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                    VK_PIPELINE_STAGE_TRANSFER_BIT, 0, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0);
-    compute::hostReadBarrier(f.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
-  }
-  const bool current = swapchain_->present(f);
-  if (capture) {
-    swapchain_->waitForFrame();
-    const std::size_t pixels = static_cast<std::size_t>(extent.width) * extent.height;
-    captured_.resize(pixels * 4);
-    const auto* bytes = static_cast<const std::uint8_t*>(vk_->readback.data);
-    const bool bgra = swapchain_->bgra();
-    for (std::size_t p = 0; p < pixels; ++p) {
-      captured_[4 * p + 0] = bytes[4 * p + (bgra ? 2 : 0)];
-      captured_[4 * p + 1] = bytes[4 * p + 1];
-      captured_[4 * p + 2] = bytes[4 * p + (bgra ? 0 : 2)];
-      captured_[4 * p + 3] = 255;
-    }
-    capturedWidth_ = static_cast<int>(extent.width);
-    capturedHeight_ = static_cast<int>(extent.height);
-  }
-  if (!current) {
-    glfwGetFramebufferSize(window_, &fbWidth, &fbHeight);
-    if (fbWidth > 0 && fbHeight > 0) rebuild(fbWidth, fbHeight);
-  }
+  // uploadBytes() waits until the previous frame no longer reads the buffer.
+  std::memcpy(presenter_->uploadBytes(), display_.data(), display_.size());
+  presenter_->present(capture);  // out of date: rebuilt, the next frame relayouts
   return true;
 }
 
@@ -266,16 +151,7 @@ void EditApp::screenshot(const std::string& name) {
   frame(true);
   const std::filesystem::path path = options_.screenshots / (name + ".png");
   writeScreenshot(path);
-  if (!options_.quiet) fmt::print("screenshot: {} ({}×{})\n", path.string(), capturedWidth_, capturedHeight_);
-}
-
-void EditApp::writeScreenshot(const std::filesystem::path& path) const {
-  if (captured_.empty()) fail("edit: {}: no frame was captured to write", path.string());
-  engine::Image image(capturedWidth_, capturedHeight_);
-  const std::array<float, 256>& decode = engine::srgbDecodeTable();
-  for (std::size_t p = 0; p < static_cast<std::size_t>(capturedWidth_) * capturedHeight_; ++p)
-    for (std::size_t c = 0; c < 3; ++c) image.rgb[3 * p + c] = decode[captured_[4 * p + c]];
-  engine::writeImage(path, image);  // atomic; 8-bit PNG re-encodes the same codes
+  if (!options_.quiet) fmt::print("screenshot: {} ({}×{})\n", path.string(), capturedWidth(), capturedHeight());
 }
 
 void EditApp::drawPanel() {

@@ -1,7 +1,7 @@
 #pragma once
 // The window of `btftile edit` (issue #7 part 4; paper §3.3, Fig. 7): a GLFW
-// window with a Vulkan swapchain (viewer_swapchain.h) and the ImGui overlay
-// (viewer_overlay.h) as in `btftile view`; each frame is ONE CPU-composited
+// window with a Vulkan swapchain and the ImGui overlay, the one `btftile view`
+// presents with (viewer_presenter.h); each frame is ONE CPU-composited
 // image (edit_layout.h: exemplar left, tile set right), tone-mapped and
 // sRGB-encoded as the viewer encodes its frames (encodeDisplayImage), copied
 // into the swapchain image, with the editor's panel drawn on top: light and
@@ -15,6 +15,7 @@
 #include "apps/btftile/edit_layout.h"
 #include "apps/btftile/edit_model.h"
 #include "apps/btftile/edit_script.h"
+#include "apps/btftile/viewer_presenter.h"
 #include "compute/context.h"
 #include "engine/render/scene.h"
 
@@ -26,12 +27,7 @@
 #include <string>
 #include <vector>
 
-struct GLFWwindow;
-
 namespace btf::app {
-
-class Overlay;
-class Swapchain;
 
 struct EditAppOptions {
   int width = 1180, height = 620;  // window pixels
@@ -69,38 +65,30 @@ public:
   void close() override;
 
   // The last captured frame: RGBA bytes, row 0 at the top.
-  const std::vector<std::uint8_t>& capturedRgba() const { return captured_; }
-  int capturedWidth() const { return capturedWidth_; }
-  int capturedHeight() const { return capturedHeight_; }
-  void writeScreenshot(const std::filesystem::path& path) const;  // PNG, atomic
-  const compute::Context& context() const { return *context_; }
+  const std::vector<std::uint8_t>& capturedRgba() const { return presenter_->capturedRgba(); }
+  int capturedWidth() const { return presenter_->capturedWidth(); }
+  int capturedHeight() const { return presenter_->capturedHeight(); }
+  void writeScreenshot(const std::filesystem::path& path) const { presenter_->writeScreenshot(path); }  // PNG, atomic
+  const compute::Context& context() const { return presenter_->context(); }
 
 private:
-  void release();
   void pollMouse();
   void drawPanel();
   void compose();
-  void rebuild(int fbWidth, int fbHeight);  // swapchain, layout and buffers for a new size
+  void rebuildLayout();  // for the swapchain's current size
 
   EditModel& model_;
   EditAppOptions options_;
   EditInput input_;
   std::optional<EditLayout> layout_;
-  GLFWwindow* window_ = nullptr;
-  bool glfwStarted_ = false;
-  std::unique_ptr<compute::Context> context_;
-  struct Vulkan;
-  std::unique_ptr<Vulkan> vk_;
-  std::unique_ptr<Swapchain> swapchain_;
-  std::unique_ptr<Overlay> overlay_;
-  std::vector<std::uint8_t> display_;  // the encoded composite
+  std::unique_ptr<WindowPresenter> presenter_;  // window, Vulkan context, swapchain, overlay
+  std::uint64_t layoutGeneration_ = 0;          // the presenter's generation layout_ was made for
+  std::vector<std::uint8_t> display_;           // the encoded composite
   std::uint64_t composedRevision_ = ~0ULL;
   bool composedDragging_ = false;
   bool mouseDown_ = false, mouseOurs_ = false;
   float hue_ = 0, saturation_ = 1, threshold_ = 0.15f, smoothness_ = 2;
   bool tuning_ = false;  // a tuning slider is held (previewing)
-  std::vector<std::uint8_t> captured_;
-  int capturedWidth_ = 0, capturedHeight_ = 0;
   std::exception_ptr callbackError_;
 };
 

@@ -2,7 +2,8 @@
 // The real-time viewer of `btftile view scene.json` (issue #5 part 8; the
 // rendering of paper §4.2, live; §5.4's point that one tile set dresses any
 // mesh, so sets switch per key; DESIGN.md "Rendering"): a GLFW window with a
-// Vulkan swapchain on the btftile context, each frame the scene rendered by the
+// Vulkan swapchain on the btftile context (viewer_presenter.h, shared with
+// `btftile edit`), each frame the scene rendered by the
 // frame source (viewer_frame_source.h), copied into the swapchain image, and
 // the ImGui overlay on top (fps, the active plan, effect toggles, tile sets).
 //
@@ -17,10 +18,9 @@
 // back. The viewer and its window live on the thread that made them (GLFW).
 #include "apps/btftile/viewer_controls.h"
 #include "apps/btftile/viewer_frame_source.h"
+#include "apps/btftile/viewer_presenter.h"
 #include "compute/context.h"
 #include "engine/render/scene_data.h"
-
-#include <vulkan/vulkan.h>
 
 #include <chrono>
 #include <cstdint>
@@ -30,12 +30,8 @@
 #include <string>
 #include <vector>
 
-struct GLFWwindow;
-
 namespace btf::app {
 
-class Overlay;
-class Swapchain;
 
 struct ViewerOptions {
   int width = 0, height = 0;  // window size in pixels; 0: the scene's output size
@@ -100,17 +96,15 @@ public:
   int height() const;
   // The last captured frame: capturedWidth() × capturedHeight() × 4 bytes,
   // RGBA (alpha 255), row 0 at the top; empty before the first capture.
-  const std::vector<std::uint8_t>& capturedRgba() const { return captured_; }
-  int capturedWidth() const { return capturedWidth_; }
-  int capturedHeight() const { return capturedHeight_; }
-  const compute::Context& context() const { return *context_; }
+  const std::vector<std::uint8_t>& capturedRgba() const { return presenter_->capturedRgba(); }
+  int capturedWidth() const { return presenter_->capturedWidth(); }
+  int capturedHeight() const { return presenter_->capturedHeight(); }
+  const compute::Context& context() const { return presenter_->context(); }
 
 private:
-  void release();  // frees the window and Vulkan objects in dependency order; idempotent
+  void release();  // frees the frame source, then the window; idempotent
   void pollMouse();
   void replan();
-  void resizeBuffers();
-  void rebuildSwapchain(int fbWidth, int fbHeight);  // after a resize or an out-of-date swapchain
 
   engine::SceneData data_;
   ViewerOptions options_;
@@ -122,15 +116,8 @@ private:
   bool lightsDirty_ = true;
   int lightToDrag_ = -1;
 
-  GLFWwindow* window_ = nullptr;
-  bool glfwStarted_ = false;
-  std::unique_ptr<compute::Context> context_;
-  VkSurfaceKHR surface_ = VK_NULL_HANDLE;
-  std::unique_ptr<Swapchain> swapchain_;
-  std::unique_ptr<Overlay> overlay_;
-  std::unique_ptr<FrameSource> source_;
-  struct Buffers;
-  std::unique_ptr<Buffers> buffers_;  // upload + readback, sized for the swapchain
+  std::unique_ptr<WindowPresenter> presenter_;  // window, Vulkan context, swapchain, overlay
+  std::unique_ptr<FrameSource> source_;          // uses presenter_'s context
 
   double lastX_ = 0, lastY_ = 0;
   bool dragging_ = false;
@@ -138,8 +125,6 @@ private:
   std::chrono::steady_clock::time_point fpsWindowStart_{};
   std::int64_t fpsWindowFrames_ = 0;
   ViewerStats stats_;
-  std::vector<std::uint8_t> captured_;
-  int capturedWidth_ = 0, capturedHeight_ = 0;
   std::exception_ptr callbackError_;  // from a GLFW callback, rethrown by frame()
   std::vector<std::string> lightNames_, tileSetNames_;
 };

@@ -39,10 +39,14 @@ struct BenchSynthArgs {
   // (max texel error, × the exemplar's neighbour difference) at rank 32.
   std::vector<int> sweepRanks;
   std::vector<double> sweepTexelErrors;
+  // Candidate error maps: "cpu" (the reference) and/or "gpu" (Vulkan; skipped
+  // when unavailable). The variants run on each device; the sweeps on the first.
+  std::vector<std::string> devices = {"cpu"};
 };
-// Per preset × bands: four-step and diamond (plane; cube for Surface96),
-// per-step times, rank 0 vs 32; plus the knob sweeps of BenchSynthArgs. Presets must be names ("all" is expanded by
-// the CLI). bench_synth.cpp.
+// Per preset × bands × device: four-step and diamond (plane; cube for
+// Surface96), per-step times, rank 0 vs 32; plus the knob sweeps of
+// BenchSynthArgs. Presets must be names ("all" is expanded by the CLI).
+// bench_synth.cpp.
 Table benchSynthTable(const BenchSynthArgs& args, bool quiet);
 
 // ../shared/data/meshes beside the source tree this binary was built from.

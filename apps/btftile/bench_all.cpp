@@ -11,8 +11,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #ifdef BTFTILE_HAS_GPU
 #include "compute/device_select.h"
@@ -28,13 +30,15 @@ struct BenchAllArgs {
   std::vector<std::string> devices = {"cpu", "gpu"};
 };
 
-std::string vulkanDeviceName() {
+// The Vulkan device the gpu rows run on: {name, kind}, both "" when none.
+std::pair<std::string, std::string> vulkanDevice() {
 #ifdef BTFTILE_HAS_GPU
   const compute::Result<compute::DeviceList> list = compute::listDevices("");
-  if (!list || list.value().chosen < 0) return "";
-  return list.value().devices[static_cast<std::size_t>(list.value().chosen)].name;
+  if (!list || list.value().chosen < 0) return {};
+  const compute::DeviceInfo& device = list.value().devices[static_cast<std::size_t>(list.value().chosen)];
+  return {device.name, compute::deviceKindName(device.kind)};
 #else
-  return "";
+  return {};
 #endif
 }
 
@@ -80,9 +84,11 @@ StageReport compressStage(const BenchAllArgs& args, bool quiet) {
   bands.size = args.quick ? 32 : 64;
   bands.bands = args.quick ? std::vector<int>{2, 3, 4, 5} : std::vector<int>{2, 3, 4, 5, 6, 7};
   bands.out = scratchDir(args);
-  // Both fits on the CPU; other devices (the GPU) with CLS only, the fit the
-  // CPU vs GPU chart compares — on lavapipe GPU rows cost ~10× the CPU's and
-  // least squares there would double the stage for a row no chart shows.
+  // Both fits on the CPU; CPU vs the other devices (the GPU) with CLS only,
+  // the fit the CPU vs GPU chart compares, at 32×32 texels — on lavapipe GPU
+  // rows cost ~10-20× the CPU's, and at the full run's 64×64 they alone took
+  // 7 of its 30 minutes. Quick mode is at 32×32 already and reuses its CPU rows.
+  constexpr int kDeviceSize = 32;
   std::vector<std::string> others;
   for (const std::string& d : args.devices)
     if (d != "cpu") others.push_back(d);
@@ -90,7 +96,9 @@ StageReport compressStage(const BenchAllArgs& args, bool quiet) {
   Table table = benchCompressTable(bands, quiet);
   if (!others.empty()) {
     BenchCompressArgs device = bands;
+    device.size = kDeviceSize;
     device.devices = others;
+    if (bands.size != kDeviceSize) device.devices.insert(device.devices.begin(), "cpu");
     device.fits = {"cls"};
     appendRows(table, benchCompressTable(device, quiet));
   }
@@ -103,35 +111,45 @@ StageReport compressStage(const BenchAllArgs& args, bool quiet) {
   const int defaultBands = args.quick ? 4 : 5;
   stage.about = fmt::format(
       "Synthetic `wrinkles` BTF, {0}×{0} texels, UBO2003 directions (81 × 81). Swept at 8 bits: SH bands (light = "
-      "view) × fit (CLS vs least squares) on the CPU, and the bands with CLS on the GPU when there is one; quantization "
-      "bits at {1} bands CLS on the CPU. Accuracy is the "
-      "RMSE at 200 held-out direction pairs after quantization (exact ground truth of the generator); time is the "
-      "whole compression (read, both fits, evaluation, write). `projection_over_eigen` compares the fits with plain "
-      "Eigen products of the same shapes.",
-      bands.size, defaultBands);
-  auto defaultRow = [defaultBands](const nlohmann::json& r) {
-    return isInt(r, "bands", defaultBands) && isText(r, "fit", "cls") && isInt(r, "bits", 8) &&
-           isText(r, "device", "cpu");
+      "view) × fit (CLS vs least squares) on the CPU; quantization bits at {1} bands CLS on the CPU; CPU vs GPU "
+      "(`btftile compress --device gpu`: the SH fit in Vulkan compute, when there is a device) over the bands "
+      "with CLS at {2}×{2} texels. Accuracy is the RMSE at 200 held-out direction pairs after quantization (exact ground truth of the "
+      "generator); time is the whole compression (read, both fits, evaluation, write). `projection_over_eigen` "
+      "compares the fits with plain Eigen products of the same shapes.",
+      bands.size, defaultBands, kDeviceSize);
+  const int mainSize = bands.size;
+  auto defaultAt = [defaultBands](int size) {
+    return [defaultBands, size](const nlohmann::json& r) {
+      return isInt(r, "size", size) && isInt(r, "bands", defaultBands) && isText(r, "fit", "cls") &&
+             isInt(r, "bits", 8) && isText(r, "device", "cpu");
+    };
   };
   stage.charts.push_back({"compress_bands", "Compression: SH bands and fit (CPU, 8 bits)", "seconds",
                           "compression time (s)", "rmse_heldout_q", "held-out RMSE after quantization (linear radiance)",
                           "fit", "bands", true, true,
-                          [](const nlohmann::json& r) { return isText(r, "device", "cpu") && isInt(r, "bits", 8); },
-                          defaultRow, false});
+                          [mainSize](const nlohmann::json& r) {
+                            return isInt(r, "size", mainSize) && isText(r, "device", "cpu") && isInt(r, "bits", 8);
+                          },
+                          defaultAt(mainSize), false});
   // The .shbtf stores one byte per code whatever the bits, so its size does
   // not fall with them: the cost axis is the bits per coefficient themselves.
   stage.charts.push_back({"compress_bits", "Compression: quantization bits (CLS, CPU)", "bits",
                           "quantization bits per coefficient (the .shbtf stores one byte each)", "rmse_heldout_q",
                           "held-out RMSE after quantization (linear radiance)", "", "", false, true,
-                          [defaultBands](const nlohmann::json& r) {
-                            return isText(r, "device", "cpu") && isText(r, "fit", "cls") && isInt(r, "bands", defaultBands);
+                          [defaultBands, mainSize](const nlohmann::json& r) {
+                            return isInt(r, "size", mainSize) && isText(r, "device", "cpu") && isText(r, "fit", "cls") &&
+                                   isInt(r, "bands", defaultBands);
                           },
-                          defaultRow, false, true});
-  stage.charts.push_back({"compress_devices", "Compression: CPU vs GPU (CLS, 8 bits)", "seconds", "compression time (s)",
-                          "rmse_heldout_q", "held-out RMSE after quantization (linear radiance)", "device", "bands",
-                          true, true,
-                          [](const nlohmann::json& r) { return isText(r, "fit", "cls") && isInt(r, "bits", 8); },
-                          defaultRow, false});
+                          defaultAt(mainSize), false, true});
+  if (!others.empty())
+    stage.charts.push_back({"compress_devices",
+                            fmt::format("Compression: CPU vs GPU fit (CLS, 8 bits, {0}×{0} texels)", kDeviceSize),
+                            "seconds", "compression time (s)", "rmse_heldout_q",
+                            "held-out RMSE after quantization (linear radiance)", "device", "bands", true, true,
+                            [](const nlohmann::json& r) {
+                              return isInt(r, "size", kDeviceSize) && isText(r, "fit", "cls") && isInt(r, "bits", 8);
+                            },
+                            defaultAt(kDeviceSize), false});
   stage.seconds = clock.seconds();
   return stage;
 }
@@ -142,35 +160,80 @@ StageReport synthStage(const BenchAllArgs& args, bool quiet) {
   synth.out = scratchDir(args);
   synth.presets = args.quick ? std::vector<std::string>{"wrinkles", "holes"} : engine::syntheticPresetNames();
   synth.bands = args.quick ? std::vector<int>{3} : std::vector<int>{5};
-  synth.size = args.quick ? 64 : 128;
-  synth.tileSize = args.quick ? 32 : 64;
-  synth.edgeHeight = args.quick ? 8 : 16;
+  // The full run at 96×96 (tiles 48, h 12): at 128×128 (tiles 64, h 16) its
+  // ten four-step sets took 20 minutes, the whole run 30 min 14 s, on the
+  // shared 2-core machine (load 8-9).
+  synth.size = args.quick ? 64 : 96;
+  synth.tileSize = args.quick ? 32 : 48;
+  synth.edgeHeight = args.quick ? 8 : 12;
   // Rank-0 (full-dimension) search costs minutes per set: `btftile bench synth`
   // measures it; the report keeps to rank 32 so the full run stays under 30 min.
   synth.quick = true;
   synth.sweepRanks = args.quick ? std::vector<int>{8, 16} : std::vector<int>{8, 16, 64};
   synth.sweepTexelErrors = {0.5, 2};
+  // CPU vs GPU error maps, the same options on both: in quick mode on the
+  // sets above; in the full run on 64×64 exemplars (tiles 32, h 8) at the same
+  // bands — on lavapipe a GPU four-step set takes ~4× the CPU's, which at
+  // 128×128 would add ~30 minutes.
+  BenchSynthArgs devices = synth;
+  devices.devices = args.devices;
+  devices.sweepRanks.clear();
+  devices.sweepTexelErrors.clear();
+  if (!args.quick) {
+    devices.size = 64;
+    devices.tileSize = 32;
+    devices.edgeHeight = 8;
+  }
+  const bool anyGpu =
+      std::any_of(args.devices.begin(), args.devices.end(), [](const std::string& d) { return d != "cpu"; });
+  const bool separate = devices.size != synth.size && anyGpu;
+  if (!separate) synth.devices = args.devices;
   Table table = benchSynthTable(synth, quiet);
+  if (separate) appendRows(table, benchSynthTable(devices, quiet));
   StageReport stage{.stage = "synth", .table = std::move(table)};
   stage.about = fmt::format(
       "Synthetic presets compressed to {}×{} texels, tiles w = {}, h = {}, bands {}. Four-step (paper §3.2) vs the "
       "diamond baseline of Cohen et al. 2003 with the same graph cut and metric{}. Accuracy is the seam ratio "
       "(99th percentile of the full-dimension squared SH difference of adjacent texels in a random 64×64-tile "
-      "planar tiling ÷ the exemplar's); time is the whole synthesis.",
+      "planar tiling ÷ the exemplar's); time is the whole synthesis. The knob sweeps run on the CPU. CPU vs GPU: "
+      "both methods with the candidate error maps on the CPU and on the GPU when there is one (`btftile synth "
+      "--gpu on`; the graph cuts and the rest stay on the CPU) at {}×{} texels, tiles w = {}, h = {}, on the "
+      "Vulkan device named at the top.",
       synth.size, synth.size, synth.tileSize, synth.edgeHeight, synth.bands.front(),
-      " (search rank 32; `btftile bench synth` adds rank 0 and Surface96 on a cube)");
+      " (search rank 32; `btftile bench synth` adds rank 0 and Surface96 on a cube)", devices.size, devices.size,
+      devices.tileSize, devices.edgeHeight);
+  // The main sweeps: CPU rows at the main size (device rows may be smaller).
+  const int mainSize = synth.size, deviceSize = devices.size;
+  auto onCpu = [mainSize](const nlohmann::json& r) { return isText(r, "device", "cpu") && isInt(r, "size", mainSize); };
   // One series per preset (its methods are the alternatives), labelled by method.
   stage.charts.push_back({"synth_methods", "Tile synthesis: four-step vs diamond (Planar16)", "total_s",
                           "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)", "preset",
                           "method", true, false,
-                          [](const nlohmann::json& r) { return isText(r, "set", "Planar16") && atDefaults(r); },
+                          [onCpu](const nlohmann::json& r) {
+                            return isText(r, "set", "Planar16") && atDefaults(r) && onCpu(r);
+                          },
                           [](const nlohmann::json& r) {
                             return isText(r, "method", "four-step") && isInt(r, "search_rank", 32);
                           },
                           true});
+  // The default options on both devices: one series per preset, from its CPU
+  // point to its GPU point (the diamond rows on both are in the table).
+  if (anyGpu)
+    stage.charts.push_back({"synth_devices",
+                            fmt::format("Tile synthesis (four-step, Planar16, rank 32, {0}×{0}): error maps on "
+                                        "CPU vs GPU",
+                                        deviceSize),
+                            "total_s", "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)",
+                            "preset", "device", true, false,
+                            [deviceSize](const nlohmann::json& r) {
+                              return isInt(r, "size", deviceSize) && isText(r, "set", "Planar16") && atDefaults(r) &&
+                                     isText(r, "method", "four-step");
+                            },
+                            [](const nlohmann::json& r) { return isText(r, "device", "cpu"); }, true});
   const std::string first = synth.presets.front();
-  auto fourStepOfFirst = [first](const nlohmann::json& r) {
-    return isText(r, "preset", first.c_str()) && isText(r, "set", "Planar16") && isText(r, "method", "four-step");
+  auto fourStepOfFirst = [first, onCpu](const nlohmann::json& r) {
+    return isText(r, "preset", first.c_str()) && isText(r, "set", "Planar16") && isText(r, "method", "four-step") &&
+           onCpu(r);
   };
   stage.charts.push_back({"synth_rank", fmt::format("Tile synthesis ({}): PCA rank of the candidate search", first),
                           "total_s", "synthesis time (s)", "seam_ratio", "seam ratio (1 = as smooth as the exemplar)",
@@ -205,10 +268,8 @@ StageReport dressStage(const BenchAllArgs& args, bool quiet) {
 
 // The render stage: environment bands, per-pixel vs per-vertex rotation,
 // sampled lights (Q2-tree vs median cut), CPU vs GPU, and the effects table
-// (each effect alone and all together on one scene). The CPU renderer
-// (engine/render/cpu_renderer.h) is not in the tree yet: until it is wired
-// here the stage is reported as not available and the effects section says
-// it was not measured — no numbers are made up for it.
+// (each effect alone and all together on one scene), on the CPU renderer
+// and the Vulkan one (bench_render.cpp).
 StageReport renderStage(const BenchAllArgs& args, bool quiet) {
   Stopwatch clock;
   BenchRenderArgs render;
@@ -246,15 +307,32 @@ StageReport renderStage(const BenchAllArgs& args, bool quiet) {
                           "seconds", "render time (s)", "rel_rmse", "relative RMSE vs shadowed Monte Carlo", "method",
                           "lights", true, true, sampledRows,
                           [](const nlohmann::json& r) { return isText(r, "method", "q2tree") && isInt(r, "lights", 50); }});
-  stage.charts.push_back({"render_devices", "Environment lighting: CPU reference vs Vulkan", "seconds",
-                          "render time (s)", "rel_rmse", "relative RMSE vs Monte Carlo", "device", "method", true, true,
-                          [first](const nlohmann::json& r) {
-                            return isText(r, "case", "accuracy") && isText(r, "preset", first.c_str());
+  // CPU reference vs Vulkan, the same settings on both: one series per device
+  // and method along its knob; one front over all (the alternatives for this scene).
+  auto accuracyRows = [first](const nlohmann::json& r) {
+    return isText(r, "case", "accuracy") && isText(r, "preset", first.c_str());
+  };
+  stage.charts.push_back({"render_devices", "Environment with shadows: CPU reference vs Vulkan (sampled lights)",
+                          "seconds", "render time (s)", "rel_rmse", "relative RMSE vs shadowed Monte Carlo",
+                          "device,method", "lights", true, true,
+                          [accuracyRows](const nlohmann::json& r) {
+                            return accuracyRows(r) &&
+                                   (isText(r, "method", "q2tree") || isText(r, "method", "median-cut"));
                           },
                           [](const nlohmann::json& r) {
                             return isText(r, "device", "cpu") && isText(r, "method", "q2tree") && isInt(r, "lights", 50);
+                          }});
+  stage.charts.push_back({"render_devices_sh", "Environment in the SH domain: CPU reference vs Vulkan", "seconds",
+                          "render time (s)", "rel_rmse", "relative RMSE vs Monte Carlo", "device,method", "bands", true,
+                          true,
+                          [accuracyRows](const nlohmann::json& r) {
+                            return accuracyRows(r) &&
+                                   (isText(r, "method", "sh-per-pixel") || isText(r, "method", "sh-per-vertex"));
                           },
-                          true});
+                          [](const nlohmann::json& r) {
+                            return isText(r, "device", "cpu") && isText(r, "method", "sh-per-pixel") &&
+                                   isInt(r, "bands", 5);
+                          }});
   stage.tables.push_back({"render_effects", "Effects",
                           "Render time of one scene with each effect on alone and all together: passes run, Embree "
                           "scenes built for shadows and shadow rays cast (effect_plan.h). An effect the scene does "
@@ -281,14 +359,15 @@ void runBenchAll(const BenchAllArgs& args, const GlobalOptions& global) {
   Stopwatch clock;
   const std::filesystem::path out(args.out);
   std::filesystem::create_directories(out);
-  const MachineInfo machine = describeMachine(vulkanDeviceName());
+  const auto [vulkanName, vulkanKind] = vulkanDevice();
+  const MachineInfo machine = describeMachine(vulkanName, vulkanKind);
   std::vector<StageReport> stages;
   stages.push_back(compressStage(args, global.quiet));
   stages.push_back(synthStage(args, global.quiet));
   stages.push_back(dressStage(args, global.quiet));
   stages.push_back(renderStage(args, global.quiet));
   stages.push_back(stabilityStage());
-  writeBenchReport(out, machine, stages);
+  writeBenchReport(out, machine, stages, clock.seconds());
   if (!global.quiet)
     fmt::print("bench all: {} stage(s) in {}; report {}\n", stages.size(), formatSeconds(clock.seconds()),
                (out / "report.md").string());

@@ -136,7 +136,8 @@ StageReport benchDressStage(const BenchDressArgs& args, bool quiet) {
       "(untangled) map against the 3D surface: the p95 of the per-triangle angle error (degrees) and the spread "
       "p95 / p5 of the normalised area ratio (1 = every tile the same size on the surface); `flipped` counts folded "
       "map triangles. Time is the whole `dressMesh` (validate, label, map, cells, tiling, frames; each stage in the "
-      "table). Points of one mesh form a series with its own Pareto front; labels are the target cell counts.",
+      "table). Points of one mesh form a series with its own Pareto front; labels are the target cell counts. "
+      "CPU only: the dressing has no GPU path, so there is no CPU vs GPU chart for it.",
       fmt::join(args.meshes, ", "), fmt::join(args.cells, ", "), kDefaultCells);
   auto isDefault = [](const nlohmann::json& r) {
     return r.contains("target_cells") && r["target_cells"].is_number_integer() &&

@@ -19,7 +19,6 @@
 #include <random>
 
 #ifdef BTFTILE_HAS_GPU
-#include "compute/context.h"
 #include "compute/instance.h"
 #include "compute/patch_error_gpu.h"
 #endif
@@ -94,31 +93,23 @@ double maxRelativeDifference(const engine::ErrorMap& a, const engine::ErrorMap& 
   return scale > 0 ? worst / scale : worst;
 }
 
-// One device's backend, or null with the reason when it cannot be used.
-struct Device {
-  std::string name;
-#ifdef BTFTILE_HAS_GPU
-  std::unique_ptr<compute::Context> context;  // outlives the backend: declared first, destroyed last
-#endif
-  std::unique_ptr<engine::ErrorMapBackend> backend;
-  bool cpu = false;
-};
+}  // namespace
 
-std::unique_ptr<Device> openDevice(const std::string& device) {
-  auto result = std::make_unique<Device>();
+std::unique_ptr<ErrorMapDevice> openErrorMapDevice(const std::string& device, bool quiet) {
+  auto result = std::make_unique<ErrorMapDevice>();
   if (device == "cpu") {
     result->name = "cpu";
     result->cpu = true;
     result->backend = std::make_unique<engine::CpuErrorMapBackend>();
     return result;
   }
-  if (device != "gpu") fail("bench error maps: unknown device '{}' (use cpu or gpu)", device);
+  if (device != "gpu") fail("bench: unknown error-map device '{}' (use cpu or gpu)", device);
 #ifdef BTFTILE_HAS_GPU
   compute::ContextOptions options;
   options.validation = compute::validationRequestedByEnvironment();
   auto context = compute::Context::create(options);
   if (!context.ok()) {
-    fmt::print(stderr, "bench error maps: skipping gpu: {}\n", context.error());
+    if (!quiet) fmt::print(stderr, "bench: skipping gpu error maps: {}\n", context.error());
     return nullptr;
   }
   result->context = std::move(context).value();
@@ -126,12 +117,11 @@ std::unique_ptr<Device> openDevice(const std::string& device) {
   result->backend = std::make_unique<compute::GpuErrorMapBackend>(*result->context);
   return result;
 #else
-  fmt::print(stderr, "bench error maps: skipping gpu: btftile was built without Vulkan (BTFTILE_GPU=OFF)\n");
+  if (!quiet)
+    fmt::print(stderr, "bench: skipping gpu error maps: btftile was built without Vulkan (BTFTILE_GPU=OFF)\n");
   return nullptr;
 #endif
 }
-
-}  // namespace
 
 Table benchErrorMaps(const ErrorMapBenchOptions& options) {
   if (options.exemplarSize < 1 || options.window < 1 || options.window > options.exemplarSize || options.dims < 1)
@@ -145,9 +135,9 @@ Table benchErrorMaps(const ErrorMapBenchOptions& options) {
   const engine::PatchWindow window{0, 0, options.window, options.window};
   const int seamX = exemplar.width() / 3, seamY = exemplar.height() / 5;
 
-  std::vector<std::unique_ptr<Device>> devices;
+  std::vector<std::unique_ptr<ErrorMapDevice>> devices;
   for (const std::string& name : options.devices)
-    if (auto device = openDevice(name)) devices.push_back(std::move(device));
+    if (auto device = openErrorMapDevice(name, options.quiet)) devices.push_back(std::move(device));
 
   for (int rank : options.ranks) {
     if (rank < 0 || rank > options.dims) fail("bench error maps: rank {} must lie in 0..{}", rank, options.dims);

@@ -3,13 +3,33 @@
 // the CPU reference (engine::CpuErrorMapBackend) against the Vulkan kernels
 // (compute::GpuErrorMapBackend) on one synthetic exemplar, per search space
 // (PCA ranks, 0 = the full weighted coefficients). For `btftile bench synth`.
+#include "engine/synth/error_map_backend.h"
 #include "engine/util/table.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#ifdef BTFTILE_HAS_GPU
+#include "compute/context.h"
+#endif
+
 namespace btf::app {
+
+// An error-map backend by device name, with the Vulkan context the GPU one
+// needs (declared first so it outlives the backend).
+struct ErrorMapDevice {
+  std::string name;  // "cpu" or "gpu (<Vulkan device name>)"
+#ifdef BTFTILE_HAS_GPU
+  std::unique_ptr<compute::Context> context;
+#endif
+  std::unique_ptr<engine::ErrorMapBackend> backend;
+  bool cpu = false;  // the CPU reference (engine::CpuErrorMapBackend)
+};
+// "cpu" or "gpu"; null for "gpu" when no Vulkan device can be used (the
+// reason printed to stderr unless quiet). Throws btf::Error for another name.
+std::unique_ptr<ErrorMapDevice> openErrorMapDevice(const std::string& device, bool quiet);
 
 struct ErrorMapBenchOptions {
   int exemplarSize = 128;  // texels per side of the exemplar

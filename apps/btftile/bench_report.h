@@ -19,12 +19,13 @@ struct MachineInfo {
   int cores = 0;             // hardware threads
   std::uint64_t memoryBytes = 0;
   std::string vulkanDevice;  // "" when none or not probed
+  std::string vulkanDeviceKind;  // compute::deviceKindName ("CPU" for lavapipe), "" when none
   std::string gitRevision;   // of the source tree, "unknown" outside a checkout
   std::string date;          // UTC, ISO 8601
   nlohmann::json toJson() const;
 };
 
-MachineInfo describeMachine(const std::string& vulkanDevice);
+MachineInfo describeMachine(const std::string& vulkanDevice, const std::string& vulkanDeviceKind);
 
 // One accuracy-versus-time chart of a stage table. Rows are JSON objects of
 // the table (Table::toJson). Points: x = rows[xColumn] (a time), y =
@@ -38,7 +39,7 @@ struct ChartSpec {
   std::string title;
   std::string xColumn, xLabel;
   std::string yColumn, yLabel;
-  std::string seriesColumn;  // "" = one series
+  std::string seriesColumn;  // "" = one series; "a,b": one series per distinct (a, b)
   std::string labelColumn;   // "" = no labels
   bool logX = true, logY = true;
   std::function<bool(const nlohmann::json&)> keep;       // rows to plot (all if empty)
@@ -80,9 +81,11 @@ struct StageReport {
 };
 
 // Writes <dir>/<stage>.csv/.json per stage (and per further table), the
-// charts, <dir>/run.json (machine + stages) and <dir>/report.md, atomically.
+// charts, <dir>/run.json (machine + stages + run time) and <dir>/report.md,
+// atomically. `wallSeconds`: the run's wall clock so far; the processor time
+// (all threads of this process so far, lavapipe's included) is read here.
 void writeBenchReport(const std::filesystem::path& dir, const MachineInfo& machine,
-                      const std::vector<StageReport>& stages);
+                      const std::vector<StageReport>& stages, double wallSeconds);
 
 // Ratios new / old of every numeric column, rows matched on their text and
 // integer columns; a text table per stage present in both runs.

@@ -5,8 +5,10 @@
 // seam_metrics.h (edge ratio: mean across tile edges over the exemplar's mean;
 // seam ratio: 99th percentile over the exemplar's), on the plane and, for
 // Surface96, on the cube. The candidate search in the full coefficient space
-// (rank 0) is compared with the reduced PCA space (rank 32), and CPU against
-// GPU error maps comes from benchErrorMaps (bench_error_maps.h).
+// (rank 0) is compared with the reduced PCA space (rank 32). CPU against GPU:
+// whole syntheses with the candidate error maps on each device (--devices;
+// the other steps stay on the CPU), and the error-map micro benchmark
+// benchErrorMaps (bench_error_maps.h).
 #include "apps/btftile/bench.h"
 #include "apps/btftile/bench_error_maps.h"
 #include "apps/btftile/fit_backends.h"
@@ -20,6 +22,7 @@
 #include "engine/util/table.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <memory>
@@ -82,62 +85,79 @@ Table benchSynthTable(const BenchSynthArgs& args, bool quiet) {
   const std::filesystem::path out(args.out);
   std::filesystem::create_directories(out);
   const engine::DirectionSet dirs = engine::DirectionSet::byName(args.dirs);
-  Table table({"preset", "size", "bands", "set", "method", "search_rank", "max_texel_error", "tile_size", "edge_height",
-               "edge_ratio",
-               "seam_ratio", "worst_edge_ratio", "cube_edge_ratio", "cube_seam_ratio", "corners_s", "edges_s",
-               "frames_s", "interiors_s", "total_s", "rank0_speedup", "seam_ratio_minus_rank0"});
+  if (args.devices.empty()) fail("bench synth: --devices is empty (use cpu, gpu or both)");
+  // The error-map backends, opened once (a Vulkan context per run, not per set).
+  std::vector<std::unique_ptr<ErrorMapDevice>> devices;
+  std::vector<std::string> deviceNames;  // "cpu" / "gpu", as in the other stages' tables
+  for (const std::string& name : args.devices)
+    if (auto device = openErrorMapDevice(name, quiet)) {
+      devices.push_back(std::move(device));
+      deviceNames.push_back(name);
+    }
+  if (devices.empty()) fail("bench synth: none of the devices {} can be used", fmt::join(args.devices, ","));
+  Table table({"preset", "size", "bands", "set", "method", "search_rank", "max_texel_error", "device", "tile_size",
+               "edge_height", "edge_ratio", "seam_ratio", "worst_edge_ratio", "cube_edge_ratio", "cube_seam_ratio",
+               "corners_s", "edges_s", "frames_s", "interiors_s", "total_s", "rank0_speedup",
+               "seam_ratio_minus_rank0"});
   const std::vector<Variant> sweeps = sweepVariants(args);
   for (const std::string& preset : args.presets)
     for (int bands : args.bands) {
-      std::vector<Variant> all = variants(args.quick);
-      if (preset == args.presets.front() && bands == args.bands.front())
-        all.insert(all.end(), sweeps.begin(), sweeps.end());
       if (!quiet) fmt::print(stderr, "bench synth: {} at {} bands\n", preset, bands);
       const engine::RotatedExemplars exemplars = benchExemplar(out, preset, args.size, bands, dirs);
       struct Measured {
         Variant variant;
+        std::size_t device;  // index into devices
         engine::SeamMetrics metrics;
         engine::SynthesisTimes times;
       };
       std::vector<Measured> measured;
-      for (const Variant& v : all) {
-        engine::TileSynthesisOptions o;
-        o.set = v.set;
-        o.method = v.method;
-        o.searchRank = v.rank;
-        o.maxTexelError = v.maxTexelError;
-        o.tileSize = args.tileSize;
-        o.edgeHeight = args.edgeHeight;
-        o.patchSize = std::min(o.patchSize, args.tileSize);
-        o.quiet = true;
-        const engine::SynthesizedTileSet tiles = engine::synthesizeTiles(exemplars, o);
-        measured.push_back({v, engine::measureSeams(tiles, exemplars), tiles.times});
-        const engine::SeamMetrics& m = measured.back().metrics;
-        if (!quiet)
-          fmt::print(stderr, "bench synth: {} {} bands {} {} rank {} max texel error {}: edge {:.3f} seam {:.3f} in {:.1f} s\n",
-                     preset, bands, engine::tileSetName(v.set), v.method, v.rank, v.maxTexelError, m.planar.edgeRatio,
-                     m.planar.seamRatio, tiles.times.total());
+      for (std::size_t d = 0; d < devices.size(); ++d) {
+        std::vector<Variant> all = variants(args.quick);
+        if (d == 0 && preset == args.presets.front() && bands == args.bands.front())
+          all.insert(all.end(), sweeps.begin(), sweeps.end());
+        for (const Variant& v : all) {
+          engine::TileSynthesisOptions o;
+          o.set = v.set;
+          o.method = v.method;
+          o.searchRank = v.rank;
+          o.maxTexelError = v.maxTexelError;
+          o.tileSize = args.tileSize;
+          o.edgeHeight = args.edgeHeight;
+          o.patchSize = std::min(o.patchSize, args.tileSize);
+          o.quiet = true;
+          // The CPU reference is synthesizeTiles' own default (null backend).
+          engine::ErrorMapBackend* backend = devices[d]->cpu ? nullptr : devices[d]->backend.get();
+          const engine::SynthesizedTileSet tiles = engine::synthesizeTiles(exemplars, o, backend);
+          measured.push_back({v, d, engine::measureSeams(tiles, exemplars), tiles.times});
+          const engine::SeamMetrics& m = measured.back().metrics;
+          if (!quiet)
+            fmt::print(stderr,
+                       "bench synth: {} {} bands {} {} rank {} max texel error {} on {}: edge {:.3f} seam {:.3f} in "
+                       "{:.1f} s\n",
+                       preset, bands, engine::tileSetName(v.set), v.method, v.rank, v.maxTexelError,
+                       devices[d]->name, m.planar.edgeRatio, m.planar.seamRatio, tiles.times.total());
+        }
       }
-      // Planar four-step at rank 0 (when measured): the speed-up of rank 32
-      // and its change in seam ratio, on the planar four-step rank-32 row.
-      const Measured* rank0 = nullptr;
-      for (const Measured& r : measured)
-        if (r.variant.set == engine::TileSet::Planar16 && r.variant.method == "four-step" && r.variant.rank == 0 &&
-            r.variant.maxTexelError == engine::TileSynthesisOptions{}.maxTexelError)
-          rank0 = &r;
       for (const Measured& r : measured) {
         const Variant& v = r.variant;
         const engine::SeamMetrics& m = r.metrics;
+        // Planar four-step at rank 0 on the same device (when measured): the
+        // speed-up of a reduced search and its change in seam ratio.
+        const Measured* rank0 = nullptr;
+        for (const Measured& c : measured)
+          if (c.device == r.device && c.variant.set == engine::TileSet::Planar16 && c.variant.method == "four-step" &&
+              c.variant.rank == 0 && c.variant.maxTexelError == engine::TileSynthesisOptions{}.maxTexelError)
+            rank0 = &c;
         const bool compare = rank0 && v.set == engine::TileSet::Planar16 && v.method == "four-step" && v.rank != 0;
         const double speedup = compare && r.times.total() > 0 ? rank0->times.total() / r.times.total() : 0.0;
         const double seamChange = compare ? m.planar.seamRatio - rank0->metrics.planar.seamRatio : 0.0;
         table.addRow({preset, static_cast<long long>(args.size), static_cast<long long>(bands),
                       std::string(engine::tileSetName(v.set)), v.method, static_cast<long long>(v.rank),
-                      v.maxTexelError, static_cast<long long>(args.tileSize), static_cast<long long>(args.edgeHeight),
-                      m.planar.edgeRatio, m.planar.seamRatio, m.planar.worstEdgeRatio,
-                      m.surface ? m.surface->edgeRatio : 0.0, m.surface ? m.surface->seamRatio : 0.0,
-                      r.times.corners, r.times.edges, r.times.frames, r.times.interiors, r.times.total(), speedup,
-                      seamChange});
+                      v.maxTexelError, deviceNames[r.device], static_cast<long long>(args.tileSize),
+                      static_cast<long long>(args.edgeHeight), m.planar.edgeRatio, m.planar.seamRatio,
+                      m.planar.worstEdgeRatio, m.surface ? m.surface->edgeRatio : 0.0,
+                      m.surface ? m.surface->seamRatio : 0.0, r.times.corners, r.times.edges, r.times.frames,
+                      r.times.interiors, r.times.total(), speedup, seamChange});
       }
     }
   return table;
@@ -193,6 +213,11 @@ void addBenchSynth(CLI::App& bench, const GlobalOptions& global, Action& action)
                   "... and at these refinement thresholds (max texel error × the exemplar's neighbour difference)")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--devices", args->devices,
+                  "Error maps of the synthesis runs: cpu, gpu or both (gpu skipped when unavailable; the sweeps run "
+                  "on the first)")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Folder for synth.csv / synth.json")->capture_default_str();
   cmd->callback([args, &global, &action] {
     action = [args, &global] {

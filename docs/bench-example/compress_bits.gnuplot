@@ -6,7 +6,10 @@ set xlabel "quantization bits per coefficient (the .shbtf stores one byte each)"
 set ylabel "held-out RMSE after quantization (linear radiance)"
 set grid
 set key outside right top
+set xrange [2.6:8.4]
+set yrange [0.00465595:0.00558434]
 set logscale y
+set ytics add (0.0048, 0.005, 0.0052, 0.0054)
 $S0 << EOD
 3 0.005514756552877247 ""
 4 0.0048769143183299375 ""
@@ -28,4 +31,5 @@ $DEFAULT << EOD
 EOD
 plot $S0 using 1:2 with linespoints lc 1 pt 7 ps 1.2 title "runs", \
      $PARETO using 1:2 with steps lw 2 lc rgb '#555555' dt 2 title 'Pareto front', \
+     $PARETO using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' notitle, \
      $DEFAULT using 1:2 with points pt 6 ps 3.5 lw 2 lc rgb 'black' title 'default'

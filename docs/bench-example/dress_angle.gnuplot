@@ -6,69 +6,100 @@ set xlabel "dressing time (s)"
 set ylabel "angle distortion, p95 over triangles (degrees)"
 set grid
 set key outside right top
+set xrange [0.0334242:5.3814]
 set logscale x
+set xtics add (0.05, 0.2, 0.5, 2, 5)
+set yrange [0.405561:43.4226]
 $S0 << EOD
-6.960881823999999 40.45593423922867 "100"
-6.73415085 34.12332222530621 "300"
+3.7905264630000004 40.45593423922867 "100"
+3.257124293 34.12332222530621 "300"
+EOD
+$L0_0 << EOD
+3.7905264630000004 40.45593423922867 "100"
+3.257124293 34.12332222530621 "300"
 EOD
 $P0 << EOD
-6.73415085 34.12332222530621
+3.257124293 34.12332222530621
 EOD
 $S1 << EOD
-0.09119867200000001 3.410331172838074 "100"
-0.096810325 3.3722551167773522 "300"
+0.05123732400000001 3.410331172838074 "100"
+0.04745216 3.3722551167773522 "300"
+EOD
+$L1_0 << EOD
+0.05123732400000001 3.410331172838074 "100"
+EOD
+$L1_1 << EOD
+0.04745216 3.3722551167773522 "300"
 EOD
 $P1 << EOD
-0.09119867200000001 3.410331172838074
-0.096810325 3.3722551167773522
+0.04745216 3.3722551167773522
 EOD
 $S2 << EOD
-0.26055145300000004 6.279091145627132 "100"
-0.275840747 6.348494049772346 "300"
+0.11591370299999999 6.279091145627132 "100"
+0.11636945300000001 6.348494049772346 "300"
+EOD
+$L2_0 << EOD
+0.11591370299999999 6.279091145627132 "100"
+EOD
+$L2_1 << EOD
+0.11636945300000001 6.348494049772346 "300"
 EOD
 $P2 << EOD
-0.26055145300000004 6.279091145627132
+0.11591370299999999 6.279091145627132
 EOD
 $S3 << EOD
-1.449985523 30.80017709255449 "100"
-1.280008007 22.838654300618874 "300"
+0.805416158 30.80017709255449 "100"
+0.887817945 22.838654300618874 "300"
+EOD
+$L3_0 << EOD
+0.805416158 30.80017709255449 "100"
+0.887817945 22.838654300618874 "300"
 EOD
 $P3 << EOD
-1.280008007 22.838654300618874
+0.805416158 30.80017709255449
+0.887817945 22.838654300618874
 EOD
 $S4 << EOD
-0.102445191 24.050967094855068 "100"
-0.105353468 23.227584671729353 "300"
+0.09028252 24.050967094855068 "100"
+0.07898216199999998 23.227584671729353 "300"
+EOD
+$L4_0 << EOD
+0.09028252 24.050967094855068 "100"
+EOD
+$L4_1 << EOD
+0.07898216199999998 23.227584671729353 "300"
 EOD
 $P4 << EOD
-0.102445191 24.050967094855068
-0.105353468 23.227584671729353
+0.07898216199999998 23.227584671729353
 EOD
 $DEFAULT << EOD
-6.73415085 34.12332222530621
-0.275840747 6.348494049772346
-0.096810325 3.3722551167773522
-1.280008007 22.838654300618874
-0.105353468 23.227584671729353
+3.257124293 34.12332222530621
+0.11636945300000001 6.348494049772346
+0.04745216 3.3722551167773522
+0.887817945 22.838654300618874
+0.07898216199999998 23.227584671729353
 EOD
 plot $S0 using 1:2 with linespoints lc 1 pt 7 ps 1.2 title "mesh = bunny", \
-     $S0 using 1:2:3 with labels offset 0.8,0.6 font ',9' notitle, \
+     $L0_0 using 1:2:3 with labels offset 0.6,0.6 left font ',9' notitle, \
      $P0 using 1:2 with steps lw 2 lc rgb '#555555' dt 2 notitle, \
      $P0 using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' notitle, \
      $S1 using 1:2 with linespoints lc 2 pt 7 ps 1.2 title "mesh = procedural:rounded-cube", \
-     $S1 using 1:2:3 with labels offset 0.8,0.6 font ',9' notitle, \
+     $L1_0 using 1:2:3 with labels offset 0.6,0.6 left font ',9' notitle, \
+     $L1_1 using 1:2:3 with labels offset 0.6,-0.7 left font ',9' notitle, \
      $P1 using 1:2 with steps lw 2 lc rgb '#555555' dt 2 notitle, \
      $P1 using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' notitle, \
      $S2 using 1:2 with linespoints lc 3 pt 7 ps 1.2 title "mesh = procedural:sphere", \
-     $S2 using 1:2:3 with labels offset 0.8,0.6 font ',9' notitle, \
+     $L2_0 using 1:2:3 with labels offset 0.6,0.6 left font ',9' notitle, \
+     $L2_1 using 1:2:3 with labels offset 0.6,-0.7 left font ',9' notitle, \
      $P2 using 1:2 with steps lw 2 lc rgb '#555555' dt 2 notitle, \
      $P2 using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' notitle, \
      $S3 using 1:2 with linespoints lc 4 pt 7 ps 1.2 title "mesh = procedural:three-holes", \
-     $S3 using 1:2:3 with labels offset 0.8,0.6 font ',9' notitle, \
+     $L3_0 using 1:2:3 with labels offset 0.6,0.6 left font ',9' notitle, \
      $P3 using 1:2 with steps lw 2 lc rgb '#555555' dt 2 notitle, \
      $P3 using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' notitle, \
      $S4 using 1:2 with linespoints lc 5 pt 7 ps 1.2 title "mesh = procedural:torus", \
-     $S4 using 1:2:3 with labels offset 0.8,0.6 font ',9' notitle, \
+     $L4_0 using 1:2:3 with labels offset 0.6,0.6 left font ',9' notitle, \
+     $L4_1 using 1:2:3 with labels offset 0.6,-0.7 left font ',9' notitle, \
      $P4 using 1:2 with steps lw 2 lc rgb '#555555' dt 2 notitle, \
      $P4 using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' title 'Pareto front (per series)', \
      $DEFAULT using 1:2 with points pt 6 ps 3.5 lw 2 lc rgb 'black' title 'default'

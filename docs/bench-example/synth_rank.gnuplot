@@ -6,20 +6,29 @@ set xlabel "synthesis time (s)"
 set ylabel "seam ratio (1 = as smooth as the exemplar)"
 set grid
 set key outside right top
+set xrange [1.74768:2.4792]
 set logscale x
+set xtics add (1.8, 1.9, 2, 2.1, 2.2, 2.3, 2.4)
+set yrange [1.08133:1.10024]
 $S0 << EOD
-1.997436347 1.0868601580357204 "8"
-2.202937073 1.0989335338704114 "16"
-2.469094711 1.0826355784617059 "32"
+1.790333604 1.0868601580357204 "8"
+1.972283459 1.0989335338704114 "16"
+2.420131585 1.0826355784617059 "32"
+EOD
+$L0_0 << EOD
+1.790333604 1.0868601580357204 "8"
+1.972283459 1.0989335338704114 "16"
+2.420131585 1.0826355784617059 "32"
 EOD
 $PARETO << EOD
-1.997436347 1.0868601580357204
-2.469094711 1.0826355784617059
+1.790333604 1.0868601580357204
+2.420131585 1.0826355784617059
 EOD
 $DEFAULT << EOD
-2.469094711 1.0826355784617059
+2.420131585 1.0826355784617059
 EOD
 plot $S0 using 1:2 with linespoints lc 1 pt 7 ps 1.2 title "runs", \
-     $S0 using 1:2:3 with labels offset 0.8,0.6 font ',9' notitle, \
+     $L0_0 using 1:2:3 with labels offset 0.6,0.6 left font ',9' notitle, \
      $PARETO using 1:2 with steps lw 2 lc rgb '#555555' dt 2 title 'Pareto front', \
+     $PARETO using 1:2 with points pt 4 ps 2.2 lw 1.5 lc rgb '#555555' notitle, \
      $DEFAULT using 1:2 with points pt 6 ps 3.5 lw 2 lc rgb 'black' title 'default'

@@ -27,6 +27,8 @@ constexpr double kGridDecades = 7;  // the geometric grid spans [1e-7, 1]·Λmax
 constexpr double kSeriesLimit = 1e-3;
 // Halley steps are taken while they are at most twice the Newton step.
 constexpr double kHalleyMinDenominator = 0.5;
+// Reciprocals per division in the steps (see there).
+constexpr int kReciprocalGroup = 4;
 
 // kSecularLanes values of T as one GCC vector (one AVX register of floats;
 // plain SSE or scalar code where the target lacks AVX): arithmetic, compares
@@ -163,15 +165,36 @@ void SecularSolver<T>::solve(const T* rhs, const double* energy, int lanes, T* s
     // g, s = −g'/2 and q = g''/6 from one set of reciprocals; reciprocals are
     // kept for the lanes still stepping.
     V g = zero, s = zero, q = zero;
-    for (int i = 0; i < k; ++i) {
-      const V r = one / (lambda + lamSafe_[i]);
+    auto accumulate = [&](int i, const V& r) {
       store(inv + i * kLanes, active ? r : load<V>(inv + i * kLanes));
       const V t = load<V>(bb + i * kLanes) * (r * r);
       const V t3 = t * r;
       g += t;
       s += t3;
       q += t3 * r;
+    };
+    // 1/(λ + Λᵢ) kReciprocalGroup at a time from one division (the
+    // reciprocal of their product, then prefix products): divisions bound
+    // this loop, multiplications are ~10× cheaper. With Λᵢ + λ in
+    // [1e-7, ~2]·Λmax, a product of four stays a normal float, and each
+    // reciprocal is within a few ulp.
+    int i = 0;
+    for (; i + kReciprocalGroup <= k; i += kReciprocalGroup) {
+      V d[kReciprocalGroup], prefix[kReciprocalGroup];
+      for (int j = 0; j < kReciprocalGroup; ++j) {
+        d[j] = lambda + lamSafe_[i + j];
+        prefix[j] = j == 0 ? d[j] : prefix[j - 1] * d[j];
+      }
+      V rest = one / prefix[kReciprocalGroup - 1];
+      V r[kReciprocalGroup];
+      for (int j = kReciprocalGroup - 1; j > 0; --j) {
+        r[j] = rest * prefix[j - 1];
+        rest *= d[j];
+      }
+      r[0] = rest;
+      for (int j = 0; j < kReciprocalGroup; ++j) accumulate(i + j, r[j]);
     }
+    for (; i < k; ++i) accumulate(i, one / (lambda + lamSafe_[i]));
     // h = 1/√g: h' = s/g^{3/2}, h''/h' = −3(q/s − s/g). Newton step on h,
     // with Halley's curvature correction while it is moderate.
     const V excess = exactSqrt(g / target) - T(1);

@@ -25,12 +25,14 @@ btftile_module(light btftile_util btftile_sh btftile_image OpenImageIO::OpenImag
 btftile_module(codec btftile_util btftile_sh btftile_btf btftile_image)
 btftile_module(mesh btftile_util TinyGLTF::TinyGLTF)
 find_package(Boost 1.74 REQUIRED COMPONENTS graph)
-btftile_module(param btftile_util btftile_mesh Boost::graph)
+# s-t min cuts (Boykov–Kolmogorov max-flow from Boost.Graph) for param, synth and edit.
+btftile_module(graph btftile_util Boost::graph)
+btftile_module(param btftile_util btftile_mesh btftile_graph)
 btftile_module(tiling btftile_util btftile_sh btftile_mesh btftile_param)
-# Graph-cut synthesis: Boykov–Kolmogorov max-flow from Boost.Graph (Boost found above).
-btftile_module(synth btftile_util btftile_sh btftile_codec btftile_tiling Boost::graph)
+# Graph-cut synthesis (its seam cuts: engine/graph).
+btftile_module(synth btftile_util btftile_sh btftile_codec btftile_tiling btftile_graph)
 # Feature extraction and colour tuning of an SH exemplar (issue #7, paper §3.3).
-btftile_module(edit btftile_util btftile_sh btftile_codec btftile_synth btftile_image Boost::graph)
+btftile_module(edit btftile_util btftile_sh btftile_codec btftile_synth btftile_image btftile_graph)
 # Numerical hard cases shared by the tests and the benchmark report.
 btftile_module(stability btftile_util btftile_sh btftile_codec btftile_tiling btftile_mesh)
 # Dressing previews: CPU primary rays through Embree 3.

@@ -7,10 +7,10 @@
 // The seam cut of engine/synth/graph_cut.h prices edges by coefficient-vector
 // differences of two overlapping patches and has one-sided data terms, so it
 // cannot express this energy; both solve it with the same max-flow
-// (engine/synth/max_flow.h).
+// (engine/graph/max_flow.h).
 #include "engine/edit/segmentation.h"
 
-#include "engine/synth/max_flow.h"
+#include "engine/graph/max_flow.h"
 #include "engine/util/error.h"
 
 #include <Eigen/Core>
@@ -108,7 +108,7 @@ FeatureMask graphCutFeature(const ExemplarImage& image, std::span<const std::arr
   const ColourModel background(image, backgroundSeeds, sigma2 / 2);
 
   // Vertices 0..n-1 are texels, n the source (feature), n+1 the sink.
-  MaxFlowGraph g(n);
+  MaxFlowGraph<double> g(n);
   const std::size_t source = g.source(), sink = g.sink();
   double total = 0;
   for (int y = 0; y < h; ++y)
@@ -147,7 +147,7 @@ FeatureMask graphCutFeature(const ExemplarImage& image, std::span<const std::arr
   // either label at the same cost and stay background.
   std::vector<std::uint8_t> full(n, 0);
   for (std::size_t i = 0; i < n; ++i)
-    full[i] = g.side(i) == MaxFlowGraph::Side::kSource ? 1 : 0;
+    full[i] = g.side(i) == FlowSide::kSource ? 1 : 0;
   return featureFromFullMask(full, w, h, name);
 }
 

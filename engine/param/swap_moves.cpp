@@ -1,18 +1,12 @@
 // Alpha-beta swap moves for the polycube labeling energy (Boykov, Veksler,
 // Zabih 2001, §3.3 and §5.1: the graph of one swap move); each move is solved
-// with Boost.Graph's Boykov–Kolmogorov max flow (Boykov & Kolmogorov 2004).
+// with the Boykov–Kolmogorov max flow (Boykov & Kolmogorov 2004) of
+// engine/graph/max_flow.h.
 // See swap_moves.h for the energy.
 #include "engine/param/swap_moves.h"
 
+#include "engine/graph/max_flow.h"
 #include "engine/util/error.h"
-
-// GCC 12 at -O3 reports Boost's optional-held edge iterators as maybe
-// uninitialized inside the solver (a false positive in Boost's code, not ours).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
-#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <cmath>
@@ -27,55 +21,25 @@ std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
 std::int64_t toCost(double value) { return static_cast<std::int64_t>(std::llround(value * kCostScale)); }
 
-using FlowTraits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-using FlowEdge = FlowTraits::edge_descriptor;
-struct FlowArc {
-  std::int64_t capacity = 0;
-  std::int64_t residual = 0;
-  FlowEdge reverse;
-};
-using FlowGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, FlowArc>;
-
-// One s-t cut problem; arcs come in pairs that are each other's reverse, as
-// Boost's Boykov–Kolmogorov solver requires.
+// One s-t cut problem over integer costs (engine/graph/max_flow.h).
 class CutBuilder {
 public:
-  explicit CutBuilder(int nodeCount)
-      : graph_(idx(nodeCount) + 2), source_(idx(nodeCount)), sink_(idx(nodeCount) + 1), color_(idx(nodeCount) + 2) {}
+  explicit CutBuilder(int nodeCount) : flow_(idx(nodeCount)) {}
 
-  void addArcPair(std::size_t a, std::size_t b, std::int64_t ab, std::int64_t ba) {
-    const FlowEdge forward = boost::add_edge(a, b, graph_).first;
-    const FlowEdge backward = boost::add_edge(b, a, graph_).first;
-    graph_[forward].capacity = ab;
-    graph_[backward].capacity = ba;
-    graph_[forward].reverse = backward;
-    graph_[backward].reverse = forward;
-  }
   // costSource: paid when the node ends on the source side; costSink likewise.
   void addTerminals(int node, std::int64_t costSource, std::int64_t costSink) {
-    if (costSink > 0) addArcPair(source_, idx(node), costSink, 0);
-    if (costSource > 0) addArcPair(idx(node), sink_, costSource, 0);
+    if (costSink > 0) flow_.addEdgePair(flow_.source(), idx(node), costSink, 0);
+    if (costSource > 0) flow_.addEdgePair(idx(node), flow_.sink(), costSource, 0);
   }
-  void addPair(int a, int b, std::int64_t cost) { addArcPair(idx(a), idx(b), cost, cost); }
+  void addPair(int a, int b, std::int64_t cost) { flow_.addEdgePair(idx(a), idx(b), cost, cost); }
 
-  std::int64_t solve() {
-    std::vector<long> distance(color_.size());
-    std::vector<FlowEdge> predecessor(color_.size());
-    const auto index = boost::get(boost::vertex_index, graph_);
-    return boost::boykov_kolmogorov_max_flow(
-        graph_, boost::get(&FlowArc::capacity, graph_), boost::get(&FlowArc::residual, graph_),
-        boost::get(&FlowArc::reverse, graph_), boost::make_iterator_property_map(predecessor.begin(), index),
-        boost::make_iterator_property_map(color_.begin(), index),
-        boost::make_iterator_property_map(distance.begin(), index), index, source_, sink_);
-  }
-  // The source tree (black) is the set reachable from the source in the
-  // residual graph: a minimum cut. Free (gray) nodes go with the sink.
-  bool onSourceSide(int node) const { return color_[idx(node)] == boost::black_color; }
+  std::int64_t solve() { return flow_.solve(); }
+  // The source tree is the set reachable from the source in the residual
+  // graph: a minimum cut. Free nodes go with the sink.
+  bool onSourceSide(int node) const { return flow_.side(idx(node)) == FlowSide::kSource; }
 
 private:
-  FlowGraph graph_;
-  std::size_t source_, sink_;
-  std::vector<boost::default_color_type> color_;
+  MaxFlowGraph<std::int64_t> flow_;
 };
 
 std::int64_t biasOf(std::span<const std::int64_t> bias, int t, AxisLabel l) {

@@ -5,7 +5,7 @@
 #include "engine/synth/graph_cut.h"
 
 #include "engine/synth/exemplar.h"
-#include "engine/synth/max_flow.h"
+#include "engine/graph/max_flow.h"
 #include "engine/util/error.h"
 
 #include <algorithm>
@@ -38,7 +38,7 @@ SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
       fail("graph cut: texel ({}, {}) must keep old content but has none", i % in.width, i / in.width);
 
   // Vertices 0..n-1 are texels, n the source (old), n+1 the sink (new).
-  MaxFlowGraph g(n);
+  MaxFlowGraph<double> g(n);
   const std::size_t source = g.source(), sink = g.sink();
   double total = 0;
   const bool extend = emptyCost == EmptyTexelCost::kExtendOld;
@@ -82,7 +82,7 @@ SeamCut cutSeam(const SeamInput& in, EmptyTexelCost emptyCost) {
   // neither terminal, and either label gives a minimum cut, so they stay old.
   cut.takesNew.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
-    cut.takesNew[i] = g.side(i) == MaxFlowGraph::Side::kSink ? 1 : 0;
+    cut.takesNew[i] = g.side(i) == FlowSide::kSink ? 1 : 0;
 
   cut.seamError.assign(n, 0.0f);
   for (int y = 0; y < in.height; ++y)

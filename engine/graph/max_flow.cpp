@@ -1,5 +1,5 @@
 // MaxFlowGraph over Boost.Graph's Boykov–Kolmogorov max-flow (max_flow.h).
-#include "engine/synth/max_flow.h"
+#include "engine/graph/max_flow.h"
 
 #include "engine/util/error.h"
 
@@ -19,27 +19,34 @@ namespace btf::engine {
 namespace {
 using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
 using EdgeDescriptor = Traits::edge_descriptor;
+template <typename Capacity>
 struct EdgeData {
-  double capacity = 0;
-  double residual = 0;
+  Capacity capacity = 0;
+  Capacity residual = 0;
   EdgeDescriptor reverse;
 };
-using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, EdgeData>;
+template <typename Capacity>
+using Graph =
+    boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, EdgeData<Capacity>>;
 }  // namespace
 
-struct MaxFlowGraph::Impl {
+template <typename Capacity>
+struct MaxFlowGraph<Capacity>::Impl {
   explicit Impl(std::size_t vertices) : graph(vertices), color(vertices) {}
-  Graph graph;
+  Graph<Capacity> graph;
   std::vector<boost::default_color_type> color;
   bool solved = false;
 };
 
-MaxFlowGraph::MaxFlowGraph(std::size_t nodes) : nodes_(nodes), impl_(std::make_unique<Impl>(nodes + 2)) {}
-MaxFlowGraph::~MaxFlowGraph() = default;
+template <typename Capacity>
+MaxFlowGraph<Capacity>::MaxFlowGraph(std::size_t nodes) : nodes_(nodes), impl_(std::make_unique<Impl>(nodes + 2)) {}
+template <typename Capacity>
+MaxFlowGraph<Capacity>::~MaxFlowGraph() = default;
 
-void MaxFlowGraph::addEdgePair(std::size_t a, std::size_t b, double forward, double backward) {
+template <typename Capacity>
+void MaxFlowGraph<Capacity>::addEdgePair(std::size_t a, std::size_t b, Capacity forward, Capacity backward) {
   BTF_CHECK(a < nodes_ + 2 && b < nodes_ + 2 && !impl_->solved);
-  Graph& g = impl_->graph;
+  Graph<Capacity>& g = impl_->graph;
   // Each edge the other's reverse: Boost's BK contract.
   const EdgeDescriptor ab = boost::add_edge(a, b, g).first;
   const EdgeDescriptor ba = boost::add_edge(b, a, g).first;
@@ -49,15 +56,17 @@ void MaxFlowGraph::addEdgePair(std::size_t a, std::size_t b, double forward, dou
   g[ba].reverse = ab;
 }
 
-double MaxFlowGraph::solve() {
+template <typename Capacity>
+Capacity MaxFlowGraph<Capacity>::solve() {
   BTF_CHECK(!impl_->solved);
-  Graph& g = impl_->graph;
+  Graph<Capacity>& g = impl_->graph;
   const std::size_t n = nodes_ + 2;
   std::vector<long> distance(n);
   std::vector<EdgeDescriptor> predecessor(n);
   const auto index = boost::get(boost::vertex_index, g);
-  const double flow = boost::boykov_kolmogorov_max_flow(
-      g, boost::get(&EdgeData::capacity, g), boost::get(&EdgeData::residual, g), boost::get(&EdgeData::reverse, g),
+  const Capacity flow = boost::boykov_kolmogorov_max_flow(
+      g, boost::get(&EdgeData<Capacity>::capacity, g), boost::get(&EdgeData<Capacity>::residual, g),
+      boost::get(&EdgeData<Capacity>::reverse, g),
       boost::make_iterator_property_map(predecessor.begin(), index),
       boost::make_iterator_property_map(impl_->color.begin(), index),
       boost::make_iterator_property_map(distance.begin(), index), index, source(), sink());
@@ -65,11 +74,15 @@ double MaxFlowGraph::solve() {
   return flow;
 }
 
-MaxFlowGraph::Side MaxFlowGraph::side(std::size_t node) const {
+template <typename Capacity>
+FlowSide MaxFlowGraph<Capacity>::side(std::size_t node) const {
   BTF_CHECK(impl_->solved && node < nodes_ + 2);
   using Colors = boost::color_traits<boost::default_color_type>;
   const auto c = impl_->color[node];
-  return c == Colors::black() ? Side::kSource : c == Colors::white() ? Side::kSink : Side::kFree;
+  return c == Colors::black() ? FlowSide::kSource : c == Colors::white() ? FlowSide::kSink : FlowSide::kFree;
 }
+
+template class MaxFlowGraph<double>;
+template class MaxFlowGraph<std::int64_t>;
 
 }  // namespace btf::engine

@@ -49,12 +49,7 @@ void runEdit(const EditArgs& args, const GlobalOptions& global) {
   if (!engine::isShBtfFile(input)) fail("{}: not an SH-BTF (.shbtf) file", input.string());
   EditModelOptions options;
   engine::TileSynthesisOptions& o = options.synthesis;
-  if (args.set == "planar16")
-    o.set = engine::TileSet::Planar16;
-  else if (args.set == "surface96")
-    o.set = engine::TileSet::Surface96;
-  else
-    fail("--set: '{}' is not planar16 or surface96", args.set);
+  o.set = engine::parseTileSet(args.set, "--set");
   o.tileSize = args.tileSize;
   o.edgeHeight = args.edgeHeight;
   o.seed = args.seed;

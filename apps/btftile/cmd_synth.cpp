@@ -68,12 +68,7 @@ std::unique_ptr<Backend> openBackend(const std::string& gpu, bool quiet) {
 // runSynth with a constraints file (--constraints; empty = none).
 void runConstrainedSynth(const SynthArgs& args, const std::string& constraintsPath, const GlobalOptions& global) {
   engine::TileSynthesisOptions o = args.options;
-  if (args.set == "planar16")
-    o.set = engine::TileSet::Planar16;
-  else if (args.set == "surface96")
-    o.set = engine::TileSet::Surface96;
-  else
-    fail("--set: '{}' is not planar16 or surface96", args.set);
+  o.set = engine::parseTileSet(args.set, "--set");
   engine::WeightScheme scheme = engine::WeightScheme::kUniform;
   if (args.weights == "per-band")
     scheme = engine::WeightScheme::kPerBand;
@@ -102,18 +97,7 @@ void runConstrainedSynth(const SynthArgs& args, const std::string& constraintsPa
   const Stopwatch clock;
   const engine::SynthesizedTileSet tiles =
       engine::synthesizeTiles(exemplars, o, constraints, backend->backend.get());
-  nlohmann::json metadata = {
-      {"source", input.filename().string()},
-      {"method", o.method},
-      {"weights", args.weights},
-      {"searchRank", o.searchRank},
-      {"patchSize", o.patchSize},
-      {"refinePatches", o.refinePatches},
-      {"patchTurns", o.patchTurns},
-      {"maxTexelError", o.maxTexelError},
-      {"maxTotalError", o.maxTotalError},
-      {"errorMaps", backend->name},
-  };
+  nlohmann::json metadata = engine::synthesisMetadata(o, input.filename().string(), args.weights, backend->name);
   if (!constraints.empty()) {
     metadata["constraints"] = std::filesystem::path(constraintsPath).filename().string();
     metadata["pinnedFeatures"] = constraints.placements.size();

@@ -329,20 +329,9 @@ void EditModel::save(const std::filesystem::path& tiles, const std::filesystem::
   if (!tilesPath.empty()) {
     const engine::TileSynthesisOptions& o = options_.synthesis;
     const engine::ColourTuning& tuning = document_.tuning();
-    nlohmann::json metadata = {
-        {"source", options_.exemplarPath.filename().string()},
-        {"method", o.method},
-        {"weights", "uniform"},
-        {"searchRank", o.searchRank},
-        {"patchSize", o.patchSize},
-        {"refinePatches", o.refinePatches},
-        {"patchTurns", o.patchTurns},
-        {"maxTexelError", o.maxTexelError},
-        {"maxTotalError", o.maxTotalError},
-        {"errorMaps", "cpu"},
-        {"editor", "btftile edit"},
-        {"placements", document_.constraints().placements.size()},
-    };
+    nlohmann::json metadata = engine::synthesisMetadata(o, options_.exemplarPath.filename().string(), "uniform", "cpu");
+    metadata["editor"] = "btftile edit";
+    metadata["placements"] = document_.constraints().placements.size();
     if (tuning.isIdentity()) {
       engine::saveBtfTiles(tilesPath, engine::makeTileLibrary(session_->tiles(), *exemplars_, metadata));
     } else {

@@ -4,6 +4,7 @@
 #include "engine/codec/shbtf.h"
 #include "engine/sh/basis.h"
 #include "engine/synth/seam_metrics.h"
+#include "engine/synth/tile_synthesis.h"
 #include "engine/util/atomic_file.h"
 #include "engine/util/error.h"
 
@@ -52,12 +53,6 @@ std::string headerText(const TileLibrary& lib) {
   return text;
 }
 
-TileSet parseTileSet(const std::string& name, const std::string& file) {
-  for (TileSet s : {TileSet::Planar16, TileSet::Surface96})
-    if (name == tileSetName(s)) return s;
-  fail("{}: unknown tile set '{}' (expected Planar16 or Surface96)", file, name);
-}
-
 template <typename T>
 void readArray(std::ifstream& in, std::vector<T>& out, const std::string& file, const char* what) {
   if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(out.size() * sizeof(T))))
@@ -102,6 +97,22 @@ Eigen::Vector3f TileLibrary::evaluate(int tile, int x, int y, std::span<const do
   for (int ch = 0; ch < 3; ++ch)
     rgb[ch] = reconstructChannel(c.data() + static_cast<std::size_t>(ch) * block, yLight, yView);
   return rgb;
+}
+
+nlohmann::json synthesisMetadata(const TileSynthesisOptions& o, const std::string& source, const std::string& weights,
+                                 const std::string& errorMaps) {
+  return {
+      {"source", source},
+      {"method", o.method},
+      {"weights", weights},
+      {"searchRank", o.searchRank},
+      {"patchSize", o.patchSize},
+      {"refinePatches", o.refinePatches},
+      {"patchTurns", o.patchTurns},
+      {"maxTexelError", o.maxTexelError},
+      {"maxTotalError", o.maxTotalError},
+      {"errorMaps", errorMaps},
+  };
 }
 
 TileLibrary makeTileLibrary(const SynthesizedTileSet& tiles, const RotatedExemplars& exemplars,

@@ -69,6 +69,13 @@ struct TileLibrary {
 TileLibrary makeTileLibrary(const SynthesizedTileSet& tiles, const RotatedExemplars& exemplars,
                             const nlohmann::json& metadata);
 
+// The provenance every writer of a tile set records: the exemplar file name,
+// the synthesis options that shape the tiles, the coefficient weights and the
+// error-map backend. Callers add their own fields.
+struct TileSynthesisOptions;
+nlohmann::json synthesisMetadata(const TileSynthesisOptions& options, const std::string& source,
+                                 const std::string& weights, const std::string& errorMaps);
+
 void saveBtfTiles(const std::filesystem::path& path, const TileLibrary& library);
 void saveBtfTiles(const std::filesystem::path& path, const SynthesizedTileSet& tiles,
                   const RotatedExemplars& exemplars, const nlohmann::json& metadata);

@@ -5,6 +5,7 @@
 
 #include "engine/util/error.h"
 
+#include <cctype>
 #include <cstddef>
 #include <string>
 
@@ -71,6 +72,14 @@ std::string describe(const TileSignature& signature) {
 }  // namespace
 
 const char* tileSetName(TileSet set) { return set == TileSet::Planar16 ? "Planar16" : "Surface96"; }
+
+TileSet parseTileSet(const std::string& name, const std::string& what) {
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == "planar16") return TileSet::Planar16;
+  if (lower == "surface96") return TileSet::Surface96;
+  fail("{}: unknown tile set '{}' (planar16 or surface96)", what, name);
+}
 
 int tileCount(TileSet set, int colours) {
   checkColours(colours);

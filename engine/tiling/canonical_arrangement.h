@@ -78,6 +78,7 @@
 // Placing a tile in a cell with rotation r (quarter turns, counter-clockwise)
 // puts tile side k on cell side (k + r) mod 4 (rotateSignature).
 #include <array>
+#include <string>
 
 namespace btf::engine {
 
@@ -114,6 +115,9 @@ enum class TileSet {
 
 // Human-readable name ("Planar16", "Surface96") for messages.
 const char* tileSetName(TileSet set);
+// The set named "planar16" or "surface96", any case (a command's --set, a
+// file's header); btf::Error naming `what` (e.g. "--set", a file) otherwise.
+TileSet parseTileSet(const std::string& name, const std::string& what);
 
 // Number of tiles: C⁴ for Planar16, 6·C⁴ for Surface96 (16 and 96 for C = 2).
 // Precondition: 1 <= colours <= kMaxWangColours, else btf::Error.

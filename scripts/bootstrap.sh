@@ -11,7 +11,7 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopenexr-dev
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools spirv-tools
   libglfw3-dev libglm-dev libembree-dev libtinygltf-dev libboost-graph-dev libimgui-dev
-  libgtest-dev libbenchmark-dev xvfb xauth gnuplot-nox
+  libgtest-dev libbenchmark-dev xvfb xauth gnuplot-nox ccache
 )
 
 build_dir=build
@@ -38,6 +38,9 @@ if [[ ${#missing[@]} -gt 0 ]]; then
   "${sudo_cmd[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+# Paths relative to the checkout, so clones in other folders share the cache.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 
 build_type=Release
 config=()

@@ -3,8 +3,11 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/btftile/*.cp
 list(FILTER cli_sources EXCLUDE REGEX "/(viewer|edit)_[^/]*\\.cpp$")
 add_executable(btftile ${cli_sources})
 target_link_libraries(btftile PRIVATE btftile_engine CLI11::CLI11 btftile_warnings)
-# bench all records the revision of the source tree it was built from.
-target_compile_definitions(btftile PRIVATE BTFTILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bench all records the revision of the source tree it was built from. Only the
+# files that read it get the define, so the others compile to the same objects
+# in every checkout (ccache hits across clones).
+set_source_files_properties(btftile/bench_dress.cpp btftile/bench_report.cpp PROPERTIES
+  COMPILE_DEFINITIONS BTFTILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BTFTILE_GPU)
   target_link_libraries(btftile PRIVATE btftile_compute)
   target_compile_definitions(btftile PRIVATE BTFTILE_HAS_GPU=1)

@@ -2,6 +2,7 @@
 #include "apps/btftile/batch_jobs.h"
 
 #include "engine/util/error.h"
+#include "engine/util/json_read.h"
 
 #include <fstream>
 #include <set>
@@ -73,8 +74,10 @@ BatchFile loadBatchFile(const std::filesystem::path& path) {
   if (!in) fail("{}: cannot open the job file", path.string());
   std::stringstream text;
   text << in.rdbuf();
-  nlohmann::json root = nlohmann::json::parse(text.str(), nullptr, false);
-  if (root.is_discarded() || !root.is_object())
+  // People write job files by hand: comments are allowed, and syntax errors
+  // name the line and column.
+  const nlohmann::json root = parseJson(text.str(), path.string(), JsonReadOptions{.allowComments = true});
+  if (!root.is_object())
     fail("{}: not a JSON object (expected {{\"library\": ..., \"jobs\": [...]}})", path.string());
   for (auto it = root.begin(); it != root.end(); ++it)
     if (it.key() != "library" && it.key() != "defaults" && it.key() != "jobs")
@@ -89,15 +92,15 @@ BatchFile loadBatchFile(const std::filesystem::path& path) {
 
   nlohmann::json defaults = batchSettingDefaults();
   if (root.contains("defaults")) {
-    if (!root["defaults"].is_object()) fail("{}: \"defaults\" must be an object", path.string());
-    mergeSettings(path, "defaults", root["defaults"], defaults);
+    if (!root.at("defaults").is_object()) fail("{}: \"defaults\" must be an object", path.string());
+    mergeSettings(path, "defaults", root.at("defaults"), defaults);
   }
-  if (!root.contains("jobs") || !root["jobs"].is_array() || root["jobs"].empty())
+  if (!root.contains("jobs") || !root.at("jobs").is_array() || root.at("jobs").empty())
     fail("{}: \"jobs\" must be a non-empty array", path.string());
 
   std::set<std::string> names;
   int index = 0;
-  for (const nlohmann::json& j : root["jobs"]) {
+  for (const nlohmann::json& j : root.at("jobs")) {
     const std::string where = fmt::format("job {}", index++);
     if (!j.is_object()) fail("{}: {} is not an object", path.string(), where);
     BatchJob job;

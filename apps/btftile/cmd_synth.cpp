@@ -102,7 +102,8 @@ void runConstrainedSynth(const SynthArgs& args, const std::string& constraintsPa
     metadata["constraints"] = std::filesystem::path(constraintsPath).filename().string();
     metadata["pinnedFeatures"] = constraints.placements.size();
   }
-  const engine::TileLibrary library = engine::makeTileLibrary(tiles, exemplars, metadata);
+  engine::TileLibrary library = engine::makeTileLibrary(tiles, exemplars, metadata);
+  if (!args.recordTimes) library.times = {};
   engine::saveBtfTiles(args.output, library);
   if (global.quiet) return;
   fmt::print("{}: {} {} tiles of {}² texels (h = {}, {} colours, {}×{} bands) by {} in {} → {}\n", input.string(),

@@ -43,6 +43,9 @@ struct SynthArgs {
   std::string set = "surface96";
   std::string weights = "uniform";
   std::string gpu = "auto";
+  // Off: the file's synthesis times are zero, so the same inputs give the
+  // same bytes (batch libraries); the printed summary keeps the real times.
+  bool recordTimes = true;
   engine::TileSynthesisOptions options;
 };
 // cmd_synth.cpp.

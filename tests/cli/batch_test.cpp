@@ -1,13 +1,16 @@
-// btftile batch: a run killed mid-way and run again ends with the same bytes
-// as an uninterrupted run, skips what was finished, and leaves no temp files.
-#include "cli_test_util.h"
+// btftile batch on one machine: a run killed mid-way and run again ends with
+// the same bytes as an uninterrupted run, skips what was finished, and leaves
+// no temporary files; a changed spec rebuilds its job; bad job files name the
+// problem; --status reports each state. Many workers: batch_workers_test.cpp.
+#include "batch_test_util.h"
+
+#include "engine/util/file_lease.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <csignal>
-#include <cstring>
 #include <fstream>
 #include <thread>
 
@@ -29,43 +32,15 @@ const char* kJobs = R"({
   ]
 })";
 
-std::vector<std::string> outputs() {
-  return {"a.btfraw", "a.shbtf", "a.btftiles", "b.btfraw", "b.shbtf", "b.btftiles",
-          "c.btfraw", "c.shbtf", "c.btftiles"};
-}
-
-// A .btftiles file with its synthesis times (the only wall-clock bytes of the
-// format, btftiles_file.h) taken out: header JSON without "times", then the
-// data after the header, byte for byte.
-std::string withoutTimes(const std::string& bytes) {
-  if (bytes.size() < 12) return bytes;
-  std::uint32_t headerBytes = 0;
-  std::memcpy(&headerBytes, bytes.data() + 8, 4);
-  nlohmann::json header = nlohmann::json::parse(bytes.substr(12, headerBytes), nullptr, false);
-  if (header.is_discarded()) return bytes;
-  header.erase("times");
-  const std::size_t data = (12 + headerBytes + 15) / 16 * 16;
-  return header.dump() + "|" + bytes.substr(std::min(data, bytes.size()));
-}
-
-std::string comparable(const std::string& file, const std::string& bytes) {
-  return file.ends_with(".btftiles") ? withoutTimes(bytes) : bytes;
-}
-
-void writeJobs(const std::filesystem::path& dir) {
-  std::ofstream(dir / "jobs.json") << kJobs;
-}
+void writeJobs(const std::filesystem::path& dir) { std::ofstream(dir / "jobs.json") << kJobs; }
 
 TEST(Batch, KilledRunResumesToTheSameBytes) {
   ScratchDir dir("batch-resume");
   writeJobs(dir.path());
   const CliResult first = runCli({"batch", "jobs.json", "--device", "cpu"}, dir.path());
   ASSERT_EQ(first.exitCode, 0) << first.output;
-  std::vector<std::string> reference;
-  for (const auto& f : outputs()) {
-    reference.push_back(comparable(f, readBytes(dir / ("lib/" + f))));
-    ASSERT_FALSE(reference.back().empty()) << f;
-  }
+  const LibraryBytes reference = libraryOutputs(dir / "lib");
+  ASSERT_EQ(reference.size(), 9u);
   std::filesystem::remove_all(dir / "lib");
 
   // Kill (SIGKILL: no cleanup at all) once job a's manifest records its
@@ -86,11 +61,8 @@ TEST(Batch, KilledRunResumesToTheSameBytes) {
   ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("a: gen — up to date, skipped"), std::string::npos) << resumed.output;
   EXPECT_NE(resumed.output.find("a: compress — up to date, skipped"), std::string::npos) << resumed.output;
-  for (std::size_t i = 0; i < outputs().size(); ++i)
-    EXPECT_TRUE(comparable(outputs()[i], readBytes(dir / ("lib/" + outputs()[i]))) == reference[i])
-        << outputs()[i] << " differs";
-  for (const auto& entry : std::filesystem::directory_iterator(dir / "lib"))
-    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  EXPECT_TRUE(libraryOutputs(dir / "lib") == reference) << "the resumed library differs from the uninterrupted one";
+  EXPECT_EQ(leftovers(dir / "lib"), "");
 
   // A third run has nothing to do.
   const CliResult again = runCli({"batch", "jobs.json", "--device", "cpu"}, dir.path());
@@ -122,12 +94,102 @@ TEST(Batch, BadJobFilesNameTheProblem) {
     EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir / "lib")) << text;
   };
-  expectError("{\"jobs\": [", "not a JSON object");
+  expectError("{\"jobs\": [", "jobs.json: line 1, column 11");
+  expectError("[1, 2]", "not a JSON object");
   expectError(R"({"jobs": [{"name": "x", "preset": "wrinkles", "lightbands": 3}]})", "unknown key \"lightbands\"");
   expectError(R"({"jobs": [{"name": "x"}]})", "exactly one of \"preset\" or \"input\"");
   expectError(R"({"jobs": [{"name": "../x", "preset": "holes"}]})", "file-name-safe");
+  expectError(R"({"jobs": [{"name": "x@y", "preset": "holes"}]})", "file-name-safe");
   expectError(R"({"jobs": [{"name": "x", "input": "missing.btf"}]})", "does not exist");
   expectError(R"({"jobs": [{"name": "x", "preset": "holes", "size": "big"}]})", "must be an integer");
+}
+
+// Small jobs on 9 directions; d's input is not a BTF, so its compress fails.
+const char* kStatusJobs = R"({
+  "library": "lib",
+  // comments are allowed in job files
+  "defaults": {"size": 16, "dirs": "dirs9.txt", "light_bands": 2, "view_bands": 2, "set": "planar16",
+               "tile_size": 8, "edge_height": 2, "rank": 4},
+  "jobs": [
+    {"name": "a", "preset": "wrinkles"},
+    {"name": "b", "preset": "holes", "seed": 2, "method": "diamond"},
+    {"name": "c", "preset": "floortile"},
+    {"name": "d", "input": "notes.txt"}
+  ]
+})";
+
+std::string statusLine(const std::string& table, const std::string& job, const std::string& step) {
+  std::istringstream lines(table);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string j, s;
+    words >> j >> s;
+    if (j == job && s == step) return line;
+  }
+  return "";
+}
+
+TEST(Batch, StatusReportsEveryStateAndWorkersTakeStaleLeasesOver) {
+  ScratchDir dir("batch-status");
+  std::ofstream(dir / "jobs.json") << kStatusJobs;
+  writeNineDirections(dir / "dirs9.txt");
+  std::ofstream(dir / "notes.txt") << "not a BTF\n";
+  ASSERT_EQ(runCli({"-q", "batch", "jobs.json", "--device", "cpu", "--only", "a"}, dir.path()).exitCode, 0);
+  const CliResult failed = runCli({"batch", "jobs.json", "--device", "cpu", "--only", "d"}, dir.path());
+  EXPECT_EQ(failed.exitCode, 1) << failed.output;
+  EXPECT_NE(failed.output.find("1 of 1 jobs failed"), std::string::npos) << failed.output;
+  // b's gen holder died on another machine long ago; c's is alive there.
+  writeForeignLease(dir / "lib/.leases/b@gen.lease", 100, 30);
+  writeForeignLease(dir / "lib/.leases/c@gen.lease", 0, 600);
+
+  const CliResult status = runCli({"batch", "jobs.json", "--status"}, dir.path());
+  ASSERT_EQ(status.exitCode, 0) << status.output;
+  EXPECT_NE(statusLine(status.output, "a", "synth").find("done"), std::string::npos) << status.output;
+  EXPECT_NE(statusLine(status.output, "b", "gen").find("stale lease  elsewhere:4242"), std::string::npos)
+      << status.output;
+  EXPECT_NE(statusLine(status.output, "b", "compress").find("pending"), std::string::npos) << status.output;
+  EXPECT_NE(statusLine(status.output, "c", "gen").find("running  elsewhere:4242"), std::string::npos)
+      << status.output;
+  EXPECT_NE(statusLine(status.output, "d", "compress").find("failed"), std::string::npos) << status.output;
+  EXPECT_NE(status.output.find("4 jobs: 1 done, 2 running, 1 failed, 0 pending; 11 steps: 3 done, 1 running, "
+                               "1 stale lease, 1 failed, 5 pending"),
+            std::string::npos)
+      << status.output;
+
+  const CliResult json = runCli({"batch", "jobs.json", "--status", "--json"}, dir.path());
+  ASSERT_EQ(json.exitCode, 0) << json.output;
+  const nlohmann::json report = nlohmann::json::parse(json.output);
+  ASSERT_EQ(report["jobs"].size(), 4u);
+  EXPECT_EQ(report["jobs"][0]["state"], "done");
+  EXPECT_EQ(report["jobs"][1]["steps"][0]["state"], "stale");
+  EXPECT_EQ(report["jobs"][2]["steps"][0]["state"], "running");
+  EXPECT_EQ(report["jobs"][3]["steps"][0]["state"], "failed");
+  EXPECT_NE(report["jobs"][3]["steps"][0]["detail"].get<std::string>().find("notes.txt"), std::string::npos)
+      << "the failure names the input";
+  EXPECT_EQ(report["summary"]["steps"]["pending"], 5);
+
+  // A worker takes b's stale lease over at once, and waits for c's until its
+  // holder gives it back.
+  const pid_t worker = startCli({"batch", "jobs.json", "--device", "cpu", "--only", "b", "--only", "c"}, dir.path(),
+                                dir / "worker.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (readBytes(dir / "worker.log").find("c: gen — running on elsewhere:4242") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::filesystem::remove(dir / "lib/.leases/c@gen.lease");
+  int exit = 0;
+  ::waitpid(worker, &exit, 0);
+  const std::string log = readBytes(dir / "worker.log");
+  ASSERT_TRUE(WIFEXITED(exit) && WEXITSTATUS(exit) == 0) << log;
+  EXPECT_NE(log.find("b: gen — took over the stale lease of elsewhere:4242 (expired "), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("[2/2] c: gen → "), std::string::npos) << log;
+  const CliResult after = runCli({"batch", "jobs.json", "--status"}, dir.path());
+  EXPECT_NE(statusLine(after.output, "b", "gen").find("took over from elsewhere:4242"), std::string::npos)
+      << after.output;
+  EXPECT_NE(after.output.find("4 jobs: 3 done, 0 running, 1 failed"), std::string::npos) << after.output;
+  EXPECT_EQ(leftovers(dir / "lib"), "");
 }
 
 }  // namespace

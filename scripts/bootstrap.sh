@@ -12,6 +12,7 @@ PACKAGES=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools spirv-tools
   libglfw3-dev libglm-dev libembree-dev libtinygltf-dev libboost-graph-dev libimgui-dev
   libgtest-dev libbenchmark-dev xvfb xauth gnuplot-nox ccache
+  slurm-wlm munge python3-venv
 )
 
 build_dir=build

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test suite: builds (installing dependencies if missing), runs the cpu,
-# gpu (lavapipe, validation layers on) and window (Xvfb) tests, then the cpu
+# gpu (lavapipe, validation layers on), window (Xvfb) and cluster (Slurm) tests, then the cpu
 # tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
 # Usage: scripts/test.sh [--no-sanitize] [-R REGEX]
 set -euo pipefail
@@ -27,6 +27,10 @@ status=0
 if (cd build && ctest -N -L window | grep -q "Total Tests: [1-9]"); then
   (cd build && xvfb-run -a ctest --output-on-failure -L window ${ctest_args[@]+"${ctest_args[@]}"}) || status=1
 fi
+# A single-node Slurm cluster (started and stopped by the test) and the
+# Kubernetes manifests' schema check.
+echo "== cluster tests"
+(cd build && ctest --output-on-failure -L cluster ${ctest_args[@]+"${ctest_args[@]}"}) || status=1
 
 if [[ $sanitize == 1 ]]; then
   echo "== cpu tests under AddressSanitizer + UndefinedBehaviorSanitizer"

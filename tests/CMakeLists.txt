@@ -45,3 +45,6 @@ foreach(dir IN LISTS test_dirs)
     PROPERTIES LABELS ${label}
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Scripted tests without a GoogleTest executable.
+add_subdirectory(cluster)

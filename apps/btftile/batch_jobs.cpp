@@ -122,6 +122,16 @@ BatchFile loadBatchFile(const std::filesystem::path& path) {
     }
     job.settings = defaults;
     mergeSettings(path, named, j, job.settings);
+    // A direction file, like an input, is relative to the job file: workers
+    // on a cluster start in other folders.
+    const std::string dirs = job.settings["dirs"].get<std::string>();
+    if (dirs != "ubo2003" && dirs != "ubo2014") {
+      const std::filesystem::path file = (base / dirs).lexically_normal();
+      if (!std::filesystem::is_regular_file(file))
+        fail("{}: {}: \"dirs\": {} is neither ubo2003, ubo2014 nor a direction file", path.string(), named,
+             file.string());
+      job.settings["dirs"] = file.string();
+    }
     job.spec = job.settings;
     job.spec["preset"] = job.preset;
     job.spec["input"] = job.input.string();

@@ -95,5 +95,6 @@ void addBenchSynth(CLI::App& bench, const GlobalOptions& global, Action& action)
 void addBenchDress(CLI::App& bench, const GlobalOptions& global, Action& action);     // bench_dress.cpp
 void addBenchRender(CLI::App& bench, const GlobalOptions& global, Action& action);    // bench_render.cpp
 void addBenchAll(CLI::App& bench, const GlobalOptions& global, Action& action);       // bench_all.cpp
+void addBenchBatch(CLI::App& bench, const GlobalOptions& global, Action& action);     // bench_batch.cpp
 
 }  // namespace btf::app

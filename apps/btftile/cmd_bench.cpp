@@ -10,6 +10,7 @@ void addBenchCommand(CLI::App& app, const GlobalOptions& global, Action& action)
   addBenchDress(*bench, global, action);
   addBenchRender(*bench, global, action);
   addBenchAll(*bench, global, action);
+  addBenchBatch(*bench, global, action);
 }
 
 }  // namespace btf::app

@@ -229,3 +229,25 @@ TEST(BatchWorkers, KillingWorkersAtRandomMomentsNeverCorruptsOrDoublesAStep) {
 
 }  // namespace
 }  // namespace btf::test
+
+namespace btf::test {
+namespace {
+
+TEST(BatchWorkers, BenchBatchBuildsTheSameLibraryWithEveryWorkerCount) {
+  ScratchDir dir("batch-bench");
+  writeNineDirections(dir / "dirs9.txt");
+  const CliResult run = runCli({"bench", "batch", "--jobs", "2", "--size", "16", "--bands", "2", "--dirs", "dirs9.txt",
+                                "--workers", "1,2", "--modes", "leases", "--out", "out"},
+                               dir.path());
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const nlohmann::json rows = nlohmann::json::parse(readBytes(dir / "out/batch.json"));
+  ASSERT_GE(rows.size(), 2u) << "1 and 2 workers (and one process on every core, with more than one)";
+  for (const auto& row : rows) {
+    EXPECT_EQ(row["identical"], "yes") << row.dump();
+    EXPECT_GT(row["jobs_per_minute"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(rows[1]["workers"], 2);
+}
+
+}  // namespace
+}  // namespace btf::test

@@ -62,8 +62,9 @@ bool Shard::contains(const std::string& jobName) const {
 
 Shard parseShard(const std::string& text) {
   const std::size_t slash = text.find('/');
-  const std::optional<long long> index = slash == std::string::npos ? std::nullopt : parseInteger(text.substr(0, slash));
-  const std::optional<long long> count = slash == std::string::npos ? std::nullopt : parseInteger(text.substr(slash + 1));
+  const bool split = slash != std::string::npos;
+  const std::optional<long long> index = split ? parseInteger(text.substr(0, slash)) : std::nullopt;
+  const std::optional<long long> count = split ? parseInteger(text.substr(slash + 1)) : std::nullopt;
   if (!index || !count || *count < 1 || *index < 0 || *index >= *count || *count > 1000000)
     fail("--shard {}: expected I/N with 0 ≤ I < N (shard I of N, counted from 0)", text);
   return Shard{static_cast<int>(*index), static_cast<int>(*count), "--shard"};
@@ -101,7 +102,8 @@ std::optional<Shard> chooseShard(const std::string& option, int shardCount, cons
     return Shard{static_cast<int>(*index), shardCount, "Kubernetes completion index " + *text};
   }
   if (shardCount > 0)
-    fail("--shard-count {} without JOB_COMPLETION_INDEX: outside a Kubernetes Indexed Job give --shard I/N", shardCount);
+    fail("--shard-count {} without JOB_COMPLETION_INDEX: outside a Kubernetes Indexed Job give --shard I/N",
+         shardCount);
   return std::nullopt;
 }
 

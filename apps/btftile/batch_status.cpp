@@ -134,8 +134,8 @@ std::string BatchStatus::summaryLine() const {
   int jobTotal = 0;
   for (const auto& [state, n] : jobs) jobTotal += n;
   return fmt::format(
-      "{} jobs: {} done, {} running, {} failed, {} pending; {} steps: {} done, {} running, {} stale lease{}, {} failed, "
-      "{} pending",
+      "{} jobs: {} done, {} running, {} failed, {} pending; "
+      "{} steps: {} done, {} running, {} stale lease{}, {} failed, {} pending",
       jobTotal, jobs.at("done"), jobs.at("running"), jobs.at("failed"), jobs.at("pending"), steps.size(),
       stepsBy.at("done"), stepsBy.at("running"), stepsBy.at("stale"), stepsBy.at("stale") == 1 ? "" : "s",
       stepsBy.at("failed"), stepsBy.at("pending"));
@@ -152,7 +152,8 @@ Table BatchStatus::table() const {
 nlohmann::json BatchStatus::json() const {
   nlohmann::json jobs = nlohmann::json::array();
   for (const StepStatus& s : steps) {
-    if (jobs.empty() || jobs.back()["name"] != s.job) jobs.push_back({{"name", s.job}, {"steps", nlohmann::json::array()}});
+    if (jobs.empty() || jobs.back()["name"] != s.job)
+      jobs.push_back({{"name", s.job}, {"steps", nlohmann::json::array()}});
     jobs.back()["steps"].push_back({{"step", s.step},
                                     {"state", s.state},
                                     {"holder", s.holder},

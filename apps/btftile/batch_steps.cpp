@@ -3,6 +3,22 @@
 #include "apps/btftile/steps.h"
 
 namespace btf::app {
+namespace {
+
+// A step's run(): the subcommand's function on its options, writing to the
+// staging name it is given.
+template <typename Options>
+std::function<void(const std::filesystem::path&)> writingTo(Options options,
+                                                             void (*run)(const Options&, const GlobalOptions&),
+                                                             GlobalOptions global) {
+  return [options, run, global](const std::filesystem::path& writeTo) {
+    Options o = options;
+    o.output = writeTo.string();
+    run(o, global);
+  };
+}
+
+}  // namespace
 
 std::vector<BatchStep> batchSteps(const BatchJob& job, const std::filesystem::path& library, const std::string& device,
                                   const GlobalOptions& stepOptions) {
@@ -18,11 +34,7 @@ std::vector<BatchStep> batchSteps(const BatchJob& job, const std::filesystem::pa
     gen.samples = job.text("samples");
     for (auto it = job.settings["params"].begin(); it != job.settings["params"].end(); ++it)
       gen.params.push_back(it.key() + "=" + (it->is_string() ? it->get<std::string>() : it->dump()));
-    steps.push_back({"gen", btf, [gen, stepOptions](const std::filesystem::path& writeTo) {
-                       GenOptions o = gen;
-                       o.output = writeTo.string();
-                       runGen(o, stepOptions);
-                     }});
+    steps.push_back({"gen", btf, writingTo(gen, &runGen, stepOptions)});
   }
   CompressArgs compress;
   compress.input = btf.string();
@@ -32,11 +44,7 @@ std::vector<BatchStep> batchSteps(const BatchJob& job, const std::filesystem::pa
   compress.options.viewBands = job.integer("view_bands");
   compress.options.bits = job.integer("bits");
   const std::filesystem::path shbtf = library / (job.name + ".shbtf");
-  steps.push_back({"compress", shbtf, [compress, stepOptions](const std::filesystem::path& writeTo) {
-                     CompressArgs o = compress;
-                     o.output = writeTo.string();
-                     runCompress(o, stepOptions);
-                   }});
+  steps.push_back({"compress", shbtf, writingTo(compress, &runCompress, stepOptions)});
   SynthArgs synth;
   synth.input = shbtf.string();
   synth.set = job.text("set");
@@ -48,12 +56,7 @@ std::vector<BatchStep> batchSteps(const BatchJob& job, const std::filesystem::pa
   synth.options.colours = job.integer("colours");
   synth.options.seed = static_cast<std::uint64_t>(job.integer("synth_seed"));
   synth.options.searchRank = job.integer("rank");
-  steps.push_back({"synth", library / (job.name + ".btftiles"),
-                   [synth, stepOptions](const std::filesystem::path& writeTo) {
-                     SynthArgs o = synth;
-                     o.output = writeTo.string();
-                     runSynth(o, stepOptions);
-                   }});
+  steps.push_back({"synth", library / (job.name + ".btftiles"), writingTo(synth, &runSynth, stepOptions)});
   return steps;
 }
 

@@ -60,7 +60,8 @@ bool writeAll(int fd, const std::string& bytes) {
 
 std::string encode(const LeaseRecord& record, std::size_t bytes) {
   std::string text = record.toJson().dump();
-  if (text.size() + 1 > bytes) fail("internal error: lease record of {} bytes exceeds its {} bytes", text.size(), bytes);
+  if (text.size() + 1 > bytes)
+    fail("internal error: lease record of {} bytes exceeds its {} bytes", text.size(), bytes);
   text.resize(bytes - 1, ' ');
   text.push_back('\n');
   return text;
@@ -238,7 +239,8 @@ LeaseView inspectLease(const std::filesystem::path& path, double unreadableStale
 
 std::unique_ptr<FileLease> FileLease::tryAcquire(const std::filesystem::path& path, LeaseOptions options,
                                                  LeaseView* busy) {
-  if (!(options.ttlSeconds > 0)) fail("lease {}: the lifetime must be positive, got {}", path.string(), options.ttlSeconds);
+  if (!(options.ttlSeconds > 0))
+    fail("lease {}: the lifetime must be positive, got {}", path.string(), options.ttlSeconds);
   LeaseRecord record;
   record.holder = ProcessIdentity::self();
   record.token = newToken();

@@ -104,20 +104,6 @@ TEST(Batch, BadJobFilesNameTheProblem) {
   expectError(R"({"jobs": [{"name": "x", "preset": "holes", "size": "big"}]})", "must be an integer");
 }
 
-// Small jobs on 9 directions; d's input is not a BTF, so its compress fails.
-const char* kStatusJobs = R"({
-  "library": "lib",
-  // comments are allowed in job files
-  "defaults": {"size": 16, "dirs": "dirs9.txt", "light_bands": 2, "view_bands": 2, "set": "planar16",
-               "tile_size": 8, "edge_height": 2, "rank": 4},
-  "jobs": [
-    {"name": "a", "preset": "wrinkles"},
-    {"name": "b", "preset": "holes", "seed": 2, "method": "diamond"},
-    {"name": "c", "preset": "floortile"},
-    {"name": "d", "input": "notes.txt"}
-  ]
-})";
-
 std::string statusLine(const std::string& table, const std::string& job, const std::string& step) {
   std::istringstream lines(table);
   std::string line;
@@ -132,7 +118,8 @@ std::string statusLine(const std::string& table, const std::string& job, const s
 
 TEST(Batch, StatusReportsEveryStateAndWorkersTakeStaleLeasesOver) {
   ScratchDir dir("batch-status");
-  std::ofstream(dir / "jobs.json") << kStatusJobs;
+  // d's input is not a BTF, so its compress fails. Job files may hold comments.
+  std::ofstream(dir / "jobs.json") << "// status test\n" << quickJobs({R"({"name": "d", "input": "notes.txt"})"});
   writeNineDirections(dir / "dirs9.txt");
   std::ofstream(dir / "notes.txt") << "not a BTF\n";
   ASSERT_EQ(runCli({"-q", "batch", "jobs.json", "--device", "cpu", "--only", "a"}, dir.path()).exitCode, 0);

@@ -29,6 +29,19 @@ std::string leftovers(const std::filesystem::path& library) {
   return names;
 }
 
+std::string quickJobs(const std::vector<std::string>& moreJobs) {
+  std::string jobs = R"({
+  "library": "lib",
+  "defaults": {"size": 16, "dirs": "dirs9.txt", "light_bands": 2, "view_bands": 2, "set": "planar16",
+               "tile_size": 8, "edge_height": 2, "rank": 4},
+  "jobs": [
+    {"name": "a", "preset": "wrinkles"},
+    {"name": "b", "preset": "holes", "seed": 2, "method": "diamond"},
+    {"name": "c", "preset": "floortile"})";
+  for (const std::string& job : moreJobs) jobs += ",\n    " + job;
+  return jobs + "\n  ]\n}\n";
+}
+
 void writeNineDirections(const std::filesystem::path& path) {
   std::ofstream(path) << "0 0\n30 0\n30 90\n30 180\n30 270\n60 45\n60 135\n60 225\n60 315\n";
 }

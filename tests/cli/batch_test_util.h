@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace btf::test {
 
@@ -17,6 +18,12 @@ LibraryBytes libraryOutputs(const std::filesystem::path& library);
 // Staging files, temporaries and lease files left in `library` (names,
 // space-separated; "" when clean).
 std::string leftovers(const std::filesystem::path& library);
+
+// A job file of three quick jobs on the directions of writeNineDirections
+// (16² texels, 2×2 bands, Planar16 tiles of 8², about a second each): a
+// (wrinkles, four-step), b (holes, diamond), c (floortile, four-step), then
+// `moreJobs` (JSON objects); library "lib".
+std::string quickJobs(const std::vector<std::string>& moreJobs = {});
 
 // Nine directions (normal, 30° and 60° rings): small BTFs for quick jobs.
 void writeNineDirections(const std::filesystem::path& path);

@@ -107,17 +107,17 @@ TEST(BatchWorkers, ShardsPartitionTheJobsWhereverTheIndexComesFrom) {
   EXPECT_NE(bad.output.find("0 ≤ I < N"), std::string::npos) << bad.output;
 }
 
-// Three quick jobs (nine directions, 16² texels), about a second of work each.
-const char* kTrialJobs = R"({
-  "library": "lib",
-  "defaults": {"size": 16, "dirs": "dirs9.txt", "light_bands": 2, "view_bands": 2, "set": "planar16",
-               "tile_size": 8, "edge_height": 2, "rank": 4},
-  "jobs": [
-    {"name": "a", "preset": "wrinkles"},
-    {"name": "b", "preset": "holes", "seed": 2, "method": "diamond"},
-    {"name": "c", "preset": "floortile"}
-  ]
-})";
+std::size_t countOf(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Without reaping it, so its pid stays its own (a kill cannot hit another process).
+bool hasExited(pid_t pid) {
+  siginfo_t info{};
+  return ::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid;
+}
 
 struct Interval {
   double start = 0, end = 0;
@@ -127,8 +127,8 @@ struct Interval {
 // The times each worker ran each step ("job/step" → intervals) from its
 // --events file; a step the worker was killed in ends at `killedAt` (taken
 // just before the SIGKILL, so before the worker's actual end).
-void readIntervals(const std::filesystem::path& events, double killedAt, std::map<std::string, std::vector<Interval>>& steps,
-                   int& killedMidStep) {
+using StepIntervals = std::map<std::string, std::vector<Interval>>;
+void readIntervals(const std::filesystem::path& events, double killedAt, StepIntervals& steps, int& killedMidStep) {
   std::istringstream lines(readBytes(events));
   std::string line;
   std::map<std::string, Interval> open;
@@ -154,16 +154,18 @@ void readIntervals(const std::filesystem::path& events, double killedAt, std::ma
 
 TEST(BatchWorkers, KillingWorkersAtRandomMomentsNeverCorruptsOrDoublesAStep) {
   ScratchDir dir("batch-kill");
-  std::ofstream(dir / "jobs.json") << kTrialJobs;
+  std::ofstream(dir / "jobs.json") << quickJobs();
   writeNineDirections(dir / "dirs9.txt");
   const auto started = std::chrono::steady_clock::now();
   const CliResult single = runCli({"-q", "batch", "jobs.json", "--device", "cpu", "--library", "ref"}, dir.path());
   ASSERT_EQ(single.exitCode, 0) << single.output;
-  const double runSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double stepSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() / 9;  // 3 jobs × 3 steps
   const LibraryBytes reference = libraryOutputs(dir / "ref");
   ASSERT_EQ(reference.size(), 9u);
 
-  const char* count = std::getenv("BTFTILE_BATCH_KILL_TRIALS");  // the suite's 4; scripts/cluster/kill_trials.sh runs more
+  // The suite runs 4; scripts/cluster/kill_trials.sh runs more.
+  const char* count = std::getenv("BTFTILE_BATCH_KILL_TRIALS");
   const int trials = count ? std::atoi(count) : 4;
   std::mt19937 random(20240611);
   int killedMidStep = 0, takeovers = 0;
@@ -177,17 +179,23 @@ TEST(BatchWorkers, KillingWorkersAtRandomMomentsNeverCorruptsOrDoublesAStep) {
       workers.push_back(startCli({"batch", "jobs.json", "--device", "cpu", "--lease-seconds", "2", "--events",
                                   "events-" + std::to_string(w) + ".jsonl"},
                                  dir.path(), dir / ("worker-" + std::to_string(w) + ".log")));
-    // Kill one worker at a random moment of the run, and in a third of the
-    // trials the other one a little later.
+    // Kill one worker at a random moment of its run: a random time after it
+    // started its k-th step (so the moment falls inside the run whatever the
+    // machine's speed), and in a third of the trials the other one later.
     const int victim = static_cast<int>(random() % 2);
-    std::uniform_real_distribution<double> moment(0.02, 0.7 * runSeconds);
-    std::vector<std::pair<int, double>> kills{{victim, moment(random)}};
-    if (random() % 3 == 0) kills.push_back({1 - victim, kills[0].second + moment(random) / 2});
-    const auto begin = std::chrono::steady_clock::now();
-    for (const auto& [w, at] : kills) {
-      std::this_thread::sleep_until(begin + std::chrono::duration<double>(at));
+    std::uniform_real_distribution<double> delay(0.0, 0.25 * stepSeconds);
+    std::vector<std::pair<int, int>> kills{{victim, 1 + static_cast<int>(random() % 5)}};
+    if (random() % 3 == 0) kills.push_back({1 - victim, kills[0].second + static_cast<int>(random() % 3)});
+    for (const auto& [w, k] : kills) {
+      const std::filesystem::path events = dir / ("events-" + std::to_string(w) + ".jsonl");
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+      const pid_t pid = workers[static_cast<std::size_t>(w)];
+      while (countOf(readBytes(events), "\"start\"") < static_cast<std::size_t>(k) && !hasExited(pid) &&
+             std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::this_thread::sleep_for(std::chrono::duration<double>(delay(random)));
       killedAt[static_cast<std::size_t>(w)] = wallClockSeconds();
-      ::kill(workers[static_cast<std::size_t>(w)], SIGKILL);
+      ::kill(pid, SIGKILL);
     }
     for (int w = 0; w < 2; ++w) {
       int status = 0;
@@ -207,12 +215,13 @@ TEST(BatchWorkers, KillingWorkersAtRandomMomentsNeverCorruptsOrDoublesAStep) {
     EXPECT_TRUE(libraryOutputs(dir / "lib") == reference) << "the finished library differs from one worker's";
     EXPECT_EQ(leftovers(dir / "lib"), "");
 
-    std::map<std::string, std::vector<Interval>> steps;
+    StepIntervals steps;
     for (int w = 0; w < 3; ++w)
-      readIntervals(dir / ("events-" + std::to_string(w) + ".jsonl"), w < 2 ? killedAt[static_cast<std::size_t>(w)] : inf,
-                    steps, killedMidStep);
+      readIntervals(dir / ("events-" + std::to_string(w) + ".jsonl"),
+                    w < 2 ? killedAt[static_cast<std::size_t>(w)] : inf, steps, killedMidStep);
     for (auto& [key, intervals] : steps) {
-      std::sort(intervals.begin(), intervals.end(), [](const Interval& a, const Interval& b) { return a.start < b.start; });
+      std::sort(intervals.begin(), intervals.end(),
+                [](const Interval& a, const Interval& b) { return a.start < b.start; });
       for (std::size_t i = 1; i < intervals.size(); ++i)
         EXPECT_LE(intervals[i - 1].end, intervals[i].start)
             << key << " ran on " << intervals[i - 1].worker << " and " << intervals[i].worker << " at once";
@@ -223,7 +232,8 @@ TEST(BatchWorkers, KillingWorkersAtRandomMomentsNeverCorruptsOrDoublesAStep) {
       std::filesystem::remove(events);
     }
   }
-  std::printf("kill trials: %d, steps killed mid-way: %d, workers that took a stale lease over: %d\n", trials, killedMidStep, takeovers);
+  std::printf("kill trials: %d, steps killed mid-way: %d, workers that took a stale lease over: %d\n", trials,
+              killedMidStep, takeovers);
   EXPECT_GT(killedMidStep, 0) << "no kill landed inside a step: the trials tested nothing";
 }
 

@@ -157,7 +157,7 @@ shard_jobs() { "$btftile" batch "$shared/jobs.json" --dry-run --shard "$1/3" | s
 for i in 0 1 2; do
   [[ $(shard_jobs $i | tr ',' '\n' | grep -c .) == 2 ]] || die "shard $i/3 does not hold 2 jobs: $(shard_jobs $i)"
 done
-victim_job=$(shard_jobs 1 | cut -d, -f1)
+first_of_task1=$(shard_jobs 1 | cut -d, -f1)
 
 say "one-machine reference library"
 "$btftile" -q batch "$shared/jobs.json" --device cpu --library "$work/reference" || die "the reference run failed"
@@ -166,25 +166,32 @@ array=$(sbatch --parsable --array=0-2 --chdir="$work" --output="$work/logs/task-
   --cpus-per-task=1 --mem=400 --time=10 \
   --export="ALL,BTFTILE=$btftile,BTFTILE_DEVICE=cpu,BTFTILE_EVENTS=$work/events" \
   "$here/btftile-batch.sbatch" "$shared/jobs.json" --lease-seconds 10) || die "sbatch refused the array"
-say "submitted array job $array (3 tasks); waiting for task 1 to hold the lease of $victim_job/compress"
-lease=$shared/lib/.leases/$victim_job@compress.lease
-for _ in $(seq 600); do
-  [[ -s $lease ]] && break
-  sleep 0.1
+# Task 1 holds a lease from its first step until its last: kill it while it
+# works on its first job, so that it still holds one when the signal lands
+# (scancel takes a moment) and has work left for its successor.
+say "submitted array job $array (3 tasks); waiting for task 1 to hold a lease of $first_of_task1"
+holder=
+for _ in $(seq 1200); do
+  for lease in "$shared/lib/.leases/$first_of_task1@"*.lease; do
+    [[ -s $lease ]] && holder=$(sed -n 's/.*"holder_name":"\([^"]*\)".*/\1/p' "$lease")
+  done
+  [[ -n $holder ]] && break
+  sleep 0.05
 done
-[[ -s $lease ]] || die "task 1 never took the lease of $victim_job/compress"
-holder=$(sed -n 's/.*"holder_name":"\([^"]*\)".*/\1/p' "$lease")
+[[ -n $holder ]] || die "task 1 never took a lease of $first_of_task1"
 scancel --batch --signal=KILL "${array}_1" || die "scancel failed"
 for _ in $(seq 100); do
   [[ $(squeue -h -j "${array}_1" -o %T 2>/dev/null) == RUNNING ]] || break
   sleep 0.2
 done
-say "killed task 1 (btftile $holder) while it ran $victim_job/compress"
+say "killed task 1 (btftile $holder)"
 
 "$btftile" batch "$shared/jobs.json" --status >"$work/status-killed.txt" || die "--status failed"
 cat "$work/status-killed.txt"
-grep -E "^ *$victim_job +compress +stale lease +$holder" "$work/status-killed.txt" >/dev/null ||
-  die "--status does not show the stale lease of $victim_job/compress held by $holder"
+read -r stale_job stale_step < <(awk -v h="$holder" '$3 == "stale" && $4 == "lease" && $5 == h {print $1, $2}' \
+  "$work/status-killed.txt") || true
+[[ -n ${stale_job:-} ]] || die "--status shows no stale lease of $holder"
+say "--status shows the stale lease of $stale_job/$stale_step"
 
 scontrol requeue "${array}_1" || die "scontrol requeue failed"
 # Slurm holds a requeued job back (BeginTime) for about two minutes; not here.
@@ -207,9 +214,9 @@ scontrol -o show job "${array}_1" | grep -q "Restarts=1" || die "task 1 was not 
 "$btftile" batch "$shared/jobs.json" --status >"$work/status-done.txt" || die "--status failed"
 cat "$work/status-done.txt"
 grep -q "^6 jobs: 6 done" "$work/status-done.txt" || die "the library is not complete"
-grep -E "^ *$victim_job +compress +done .*took over from $holder" "$work/status-done.txt" >/dev/null ||
-  die "--status does not show that $victim_job/compress was taken over from $holder"
-grep -q "$victim_job: compress — took over the stale lease of $holder" "$work/logs/task-${array}_1.out" ||
+grep -E "^ *$stale_job +$stale_step +done .*took over from $holder" "$work/status-done.txt" >/dev/null ||
+  die "--status does not show that $stale_job/$stale_step was taken over from $holder"
+grep -q "$stale_job: $stale_step — took over the stale lease of $holder" "$work/logs/task-${array}_1.out" ||
   die "task 1's log does not show the takeover"
 
 # The finished library is the one-machine library, byte for byte.

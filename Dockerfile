@@ -19,6 +19,9 @@ RUN rm -rf build build-asan \
 
 FROM debian:bookworm-slim
 COPY --from=build /runtime-packages.txt /tmp/runtime-packages.txt
+# The versions are the distribution's (as on a developer machine), and the
+# package list is meant to split into words.
+# hadolint ignore=DL3008,SC2046
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       $(cat /tmp/runtime-packages.txt) mesa-vulkan-drivers \

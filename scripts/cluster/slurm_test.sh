@@ -93,7 +93,7 @@ host=$(hostname -s)
 # at once on a 2-core machine.
 cat >"$SLURM_CONF" <<EOF
 ClusterName=btftile-test
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$d_port
 SlurmUser=root
@@ -121,7 +121,7 @@ ReturnToService=2
 JobRequeue=1
 MinJobAge=600
 KillWait=5
-NodeName=$host CPUs=3 RealMemory=3000 State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=3 RealMemory=3000 State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=30 State=UP
 EOF
 slurmctld || die "slurmctld did not start"

@@ -72,7 +72,11 @@ TEST(BatchWorkers, ShardsPartitionTheJobsWhereverTheIndexComesFrom) {
     for (const std::string& name : shards.back()) EXPECT_TRUE(all.insert(name).second) << name << " in two shards";
   }
   EXPECT_EQ(all.size(), 12u) << "every job in one shard";
-  for (const auto& shard : shards) EXPECT_FALSE(shard.empty()) << "12 jobs hash into all 3 shards";
+  // FNV-1a-64 of the names mod 3, computed independently: shards must not
+  // move between btftile versions while an array runs.
+  EXPECT_EQ(shards[0], (std::set<std::string>{"material-2", "material-5", "material-9", "material-10"}));
+  EXPECT_EQ(shards[1], (std::set<std::string>{"material-1", "material-4", "material-7", "material-8", "material-11"}));
+  EXPECT_EQ(shards[2], (std::set<std::string>{"material-0", "material-3", "material-6"}));
 
   {
     // Array --array=10-14:2 (ids 10, 12, 14): task 12 is shard 1 of 3.

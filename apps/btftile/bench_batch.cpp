@@ -6,6 +6,8 @@
 // Kubernetes way, balanced only as well as the name hash spreads the jobs).
 // Each worker runs its steps on `--threads` OpenMP threads; one extra row
 // runs one worker on every hardware thread, which is what OpenMP alone gives.
+// Speedups are over the mode's first row; at best W workers of T threads go
+// min(W·T, cores)/T times as fast as one (ideal_speedup).
 // Every library built must be byte-identical to the first one.
 #include "apps/btftile/bench.h"
 #include "engine/util/error.h"
@@ -139,7 +141,7 @@ void runBenchBatch(const BenchBatchArgs& args, const GlobalOptions& global) {
                args.jobs, args.size, args.dirs, args.bands, args.bands, hardware, load[0]);
 
   Table table({"mode", "workers", "threads_per_worker", "jobs", "seconds", "jobs_per_minute", "speedup",
-               "cpu_seconds", "identical"});
+               "ideal_speedup", "cpu_seconds", "identical"});
   std::map<std::string, std::string> reference;
   auto addRun = [&](const std::string& mode, int workers, int threads, double baseline) {
     const std::filesystem::path library = folder / fmt::format("lib-{}-{}x{}", mode, workers, threads);
@@ -149,18 +151,23 @@ void runBenchBatch(const BenchBatchArgs& args, const GlobalOptions& global) {
     if (reference.empty()) reference = bytes;
     table.addRow({mode, static_cast<long long>(workers), static_cast<long long>(threads),
                   static_cast<long long>(args.jobs), run.seconds, 60.0 * args.jobs / run.seconds,
-                  baseline > 0 ? baseline / run.seconds : 1.0, run.cpuSeconds,
+                  baseline > 0 ? baseline / run.seconds : 1.0,
+                  static_cast<double>(std::min(workers * threads, hardware)) / std::min(args.threads, hardware),
+                  run.cpuSeconds,
                   std::string(bytes == reference && bytes.size() == reference.size() ? "yes" : "NO")});
     return run.seconds;
   };
+  double firstBaseline = 0;
   for (const std::string& mode : args.modes) {
     double baseline = 0;
     for (int workers : args.workers) {
       const double seconds = addRun(mode, workers, args.threads, baseline);
       if (baseline == 0) baseline = seconds;
     }
+    if (firstBaseline == 0) firstBaseline = baseline;
   }
-  if (hardware != args.threads) addRun("one process", 1, hardware, 0);
+  // Against the first mode's first row (one worker of --threads threads).
+  if (hardware != args.threads) addRun("one process", 1, hardware, firstBaseline);
   ::getloadavg(load, 3);
   fmt::print("{}", table.toText());
   fmt::print("load average at the end {:.1f} (the run's wall times are only as good as the machine is idle)\n",

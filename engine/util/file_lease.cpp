@@ -319,7 +319,12 @@ void FileLease::renewalLoop() {
   while (!stopping_ && !lost_) {
     wake_.wait_for(lock, interval, [this] { return stopping_; });
     if (stopping_ || lost_) return;
-    const std::string why = renewLocked();
+    std::string why;
+    try {
+      why = renewLocked();
+    } catch (const std::exception& e) {  // an exception must not end the process from this thread
+      why = e.what();
+    }
     if (why.empty()) continue;
     lost_ = true;
     const auto onLost = options_.onLost;
@@ -332,7 +337,11 @@ void FileLease::renewalLoop() {
 bool FileLease::confirm() {
   std::lock_guard lock(mutex_);
   if (lost_ || released_) return false;
-  if (!renewLocked().empty()) lost_ = true;
+  try {
+    if (!renewLocked().empty()) lost_ = true;
+  } catch (const std::exception&) {
+    lost_ = true;
+  }
   return !lost_;
 }
 

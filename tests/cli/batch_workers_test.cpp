@@ -265,3 +265,33 @@ TEST(BatchWorkers, BenchBatchBuildsTheSameLibraryWithEveryWorkerCount) {
 
 }  // namespace
 }  // namespace btf::test
+
+namespace btf::test {
+namespace {
+
+TEST(BatchWorkers, SigtermGivesBackTheLeaseAtOnce) {
+  ScratchDir dir("batch-term");
+  std::ofstream(dir / "jobs.json") << quickJobs();
+  writeNineDirections(dir / "dirs9.txt");
+  const pid_t worker = startCli({"batch", "jobs.json", "--device", "cpu", "--events", "events.jsonl"}, dir.path(),
+                                dir / "worker.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (readBytes(dir / "events.jsonl").find("\"start\"") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(worker, SIGTERM);  // what scancel, preemption and pod deletion send
+  int status = 0;
+  ::waitpid(worker, &status, 0);
+  const std::string log = readBytes(dir / "worker.log");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << log;
+  EXPECT_NE(log.find("gave back the lease of a, step gen"), std::string::npos) << log;
+  EXPECT_NE(readBytes(dir / "events.jsonl").find("\"interrupted\""), std::string::npos);
+  const CliResult status2 = runCli({"batch", "jobs.json", "--status"}, dir.path());
+  EXPECT_EQ(status2.output.find("stale lease "), std::string::npos) << status2.output;
+  EXPECT_EQ(runCli({"-q", "batch", "jobs.json", "--device", "cpu"}, dir.path()).exitCode, 0);
+  EXPECT_EQ(leftovers(dir / "lib"), "");
+}
+
+}  // namespace
+}  // namespace btf::test

@@ -2,6 +2,7 @@
 #include "apps/btftile/batch_jobs.h"
 
 #include "engine/util/error.h"
+#include "engine/util/json_read.h"
 
 #include <fstream>
 #include <set>
@@ -73,8 +74,10 @@ BatchFile loadBatchFile(const std::filesystem::path& path) {
   if (!in) fail("{}: cannot open the job file", path.string());
   std::stringstream text;
   text << in.rdbuf();
-  nlohmann::json root = nlohmann::json::parse(text.str(), nullptr, false);
-  if (root.is_discarded() || !root.is_object())
+  // People write job files by hand: comments are allowed, and syntax errors
+  // name the line and column.
+  const nlohmann::json root = parseJson(text.str(), path.string(), JsonReadOptions{.allowComments = true});
+  if (!root.is_object())
     fail("{}: not a JSON object (expected {{\"library\": ..., \"jobs\": [...]}})", path.string());
   for (auto it = root.begin(); it != root.end(); ++it)
     if (it.key() != "library" && it.key() != "defaults" && it.key() != "jobs")
@@ -89,15 +92,15 @@ BatchFile loadBatchFile(const std::filesystem::path& path) {
 
   nlohmann::json defaults = batchSettingDefaults();
   if (root.contains("defaults")) {
-    if (!root["defaults"].is_object()) fail("{}: \"defaults\" must be an object", path.string());
-    mergeSettings(path, "defaults", root["defaults"], defaults);
+    if (!root.at("defaults").is_object()) fail("{}: \"defaults\" must be an object", path.string());
+    mergeSettings(path, "defaults", root.at("defaults"), defaults);
   }
-  if (!root.contains("jobs") || !root["jobs"].is_array() || root["jobs"].empty())
+  if (!root.contains("jobs") || !root.at("jobs").is_array() || root.at("jobs").empty())
     fail("{}: \"jobs\" must be a non-empty array", path.string());
 
   std::set<std::string> names;
   int index = 0;
-  for (const nlohmann::json& j : root["jobs"]) {
+  for (const nlohmann::json& j : root.at("jobs")) {
     const std::string where = fmt::format("job {}", index++);
     if (!j.is_object()) fail("{}: {} is not an object", path.string(), where);
     BatchJob job;
@@ -119,6 +122,16 @@ BatchFile loadBatchFile(const std::filesystem::path& path) {
     }
     job.settings = defaults;
     mergeSettings(path, named, j, job.settings);
+    // A direction file, like an input, is relative to the job file: workers
+    // on a cluster start in other folders.
+    const std::string dirs = job.settings["dirs"].get<std::string>();
+    if (dirs != "ubo2003" && dirs != "ubo2014") {
+      const std::filesystem::path file = (base / dirs).lexically_normal();
+      if (!std::filesystem::is_regular_file(file))
+        fail("{}: {}: \"dirs\": {} is neither ubo2003, ubo2014 nor a direction file", path.string(), named,
+             file.string());
+      job.settings["dirs"] = file.string();
+    }
     job.spec = job.settings;
     job.spec["preset"] = job.preset;
     job.spec["input"] = job.input.string();
